@@ -15,6 +15,8 @@ import numpy as np
 import shapely
 from shapely.geometry import Polygon
 
+from recon.geometry_kernels import drop_degenerate_vertices
+
 __all__ = [
     "rotation",
     "to_world",
@@ -153,19 +155,8 @@ def remove_degenerate_vertices(ring: np.ndarray, eps: float = 1e-9) -> np.ndarra
 
     Overlays of outlines whose edges coincide (a vehicle sliding along the wall of the dent it
     cut) return rings with such spurs; they enclose no area but would be taken for boundary.
-    A vertex goes when its two edges are parallel to within ``eps`` (the sine of the angle).
+    A vertex goes when its two edges are parallel to within ``eps`` (the sine of the angle);
+    one of each run of such vertices per pass, so that spikes fold up cleanly, until none is
+    left or three vertices remain.
     """
-    ring = np.asarray(ring, dtype=float)
-    while len(ring) > 3:
-        closed = np.concatenate((ring[-1:], ring, ring[:1]))
-        edges = closed[1:] - closed[:-1]  # edges[i] runs into vertex i, edges[i + 1] out of it
-        length = np.sqrt((edges * edges).sum(axis=1))
-        lp = length[:-1]
-        cross = edges[:-1, 0] * edges[1:, 1] - edges[:-1, 1] * edges[1:, 0]
-        bad = (lp <= 1e-12) | (np.abs(cross) <= eps * lp * length[1:])
-        if not np.count_nonzero(bad):
-            break
-        # remove one of each run of degenerate vertices per pass, so that spikes fold up cleanly
-        first = bad & ~np.roll(bad, 1) if not bad.all() else np.eye(1, len(ring), 0, dtype=bool)[0]
-        ring = ring[~first]
-    return ring
+    return drop_degenerate_vertices(np.ascontiguousarray(ring, dtype=np.float64), float(eps))

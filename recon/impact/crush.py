@@ -22,15 +22,12 @@ B the part between the interface and ``beta``.
 
 from __future__ import annotations
 
-import bisect
-import itertools
 import math
 from dataclasses import dataclass
 
 import numpy as np
-import shapely
 
-from recon.geometry import polygon_centroid, polygon_centroid_xy, signed_area
+from recon.impact import crush_kernels as kernels
 
 __all__ = [
     "combined_stiffness",
@@ -43,7 +40,7 @@ __all__ = [
     "effective_compliance",
     "contact_impulse",
     "splice_outline",
-    "splice_outlines",
+    "simplify_kept",
     "CrushSplit",
     "split_crushed_region",
 ]
@@ -83,8 +80,7 @@ def crush_share(k1: float, k2: float) -> float:
     return k2 / (k1 + k2)
 
 
-def boundary_chains(ring: np.ndarray, outline_a: np.ndarray, outline_b: np.ndarray,
-                    rings: tuple | None = None) -> tuple[np.ndarray, np.ndarray]:
+def boundary_chains(ring: np.ndarray, outline_a: np.ndarray, outline_b: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Split the boundary of one overlap polygon into the chains ``alpha`` and ``beta``.
 
     Parameters
@@ -93,9 +89,6 @@ def boundary_chains(ring: np.ndarray, outline_a: np.ndarray, outline_b: np.ndarr
         Unclosed counter-clockwise exterior of one polygon of the overlap of A and B.
     outline_a, outline_b : arrays
         The two outlines in the same frame as ``ring``.
-    rings : (LinearRing, LinearRing), optional
-        shapely rings of ``outline_a`` and ``outline_b`` if already built (e.g. the exteriors
-        of their polygons); they are made from the outlines otherwise.
 
     Returns
     -------
@@ -105,80 +98,12 @@ def boundary_chains(ring: np.ndarray, outline_a: np.ndarray, outline_b: np.ndarr
         With more than two changes of outline along the ring, P and Q are the two change
         points farthest apart.
     """
-    k = len(ring)
-    if rings is None:
-        rings = (shapely.linearrings(outline_a), shapely.linearrings(outline_b))
-    mid = shapely.points(0.5 * (ring + np.concatenate((ring[1:], ring[:1]))))
-    # distances of every midpoint to both outlines in one call: column 0 to A, 1 to B
-    targets = np.empty(2, dtype=object)
-    targets[0], targets[1] = rings
-    d = shapely.distance(mid[:, None], targets)
-    on_a = (d[:, 0] <= d[:, 1]).tolist()  # edge i (ring[i] -> ring[i+1]) lies on A
-    changes = [i for i in range(k) if on_a[i] != on_a[i - 1]]  # vertex i starts a run
-    if len(changes) == 2:
-        i_p, i_q = (changes[0], changes[1]) if on_a[changes[0]] else (changes[1], changes[0])
-    else:
-        on_a = np.array(on_a)
-        cand = changes if len(changes) > 2 else list(range(k))
-        pts = ring[cand]
-        dist = ((pts[:, None, :] - pts[None, :, :]) ** 2).sum(axis=2)
-        i, j = np.unravel_index(int(np.argmax(dist)), dist.shape)
-        i_p, i_q = cand[i], cand[j]
-        length_a = _run_length_on(ring, on_a, i_p, i_q)
-        length_b = _run_length_on(ring, on_a, i_q, i_p)
-        if length_b > length_a:
-            i_p, i_q = i_q, i_p
-    alpha = _ring_slice(ring, i_p, i_q)
-    beta = _ring_slice(ring, i_q, i_p)[::-1]
-    return alpha, beta
+    return kernels.boundary_chains(_ring(ring), _ring(outline_a), _ring(outline_b))
 
 
-def _ring_slice(ring: np.ndarray, i: int, j: int) -> np.ndarray:
-    """Vertices ``ring[i], ring[i+1], ..., ring[j]`` going forward, wrapping around."""
-    if i <= j:
-        return ring[i:j + 1]
-    return np.concatenate((ring[i:], ring[:j + 1]))
-
-
-def _run_length_on(ring: np.ndarray, on_a: np.ndarray, i: int, j: int) -> float:
-    k = len(ring)
-    idx = (i + np.arange((j - i) % k)) % k
-    edges = np.concatenate((ring[1:], ring[:1]))[idx] - ring[idx]
-    lengths = np.sqrt((edges * edges).sum(axis=1))
-    return float(lengths[on_a[idx]].sum())
-
-
-def arc_parameters(chain: np.ndarray) -> np.ndarray:
-    """Normalised arc length (0 at the first vertex, 1 at the last) of each vertex."""
-    return _arc_from_lengths(np.sqrt(((chain[1:] - chain[:-1]) ** 2).sum(axis=1)), len(chain))
-
-
-def _arc_from_lengths(seg: np.ndarray, n: int) -> np.ndarray:
-    """:func:`arc_parameters` of an ``n``-vertex chain from its segment lengths ``seg``."""
-    s = np.empty(n)
-    s[0] = 0.0
-    np.add.accumulate(seg, out=s[1:])  # np.cumsum
-    return s / s[-1] if s[-1] > 0.0 else np.linspace(0.0, 1.0, n)
-
-
-def _chain_data(alpha: np.ndarray, beta: np.ndarray) -> tuple:
-    """Both chains' segments, computed once for a step (``alpha`` then ``beta`` in one array).
-
-    Returns ``(c, d, sq, seg, s_alpha, s_beta)``: ``c`` is ``alpha`` followed by ``beta``,
-    ``d[i] = c[i+1] - c[i]``, ``sq`` and ``seg`` its squared and plain lengths (row
-    ``len(alpha) - 1`` joins the two chains and is not a segment), and the chains'
-    :func:`arc_parameters`.
-    """
-    na = len(alpha)
-    c = np.concatenate((alpha, beta))
-    d = c[1:] - c[:-1]
-    sq = (d ** 2).sum(axis=1)
-    seg = np.sqrt(sq)
-    return c, d, sq, seg, _arc_from_lengths(seg[:na - 1], na), _arc_from_lengths(seg[na:], len(beta))
-
-
-def _chain_at(chain: np.ndarray, s: np.ndarray, params: np.ndarray) -> np.ndarray:
-    return np.column_stack((np.interp(params, s, chain[:, 0]), np.interp(params, s, chain[:, 1])))
+def _ring(points: np.ndarray) -> np.ndarray:
+    """``points`` as the kernels take them: a C-contiguous float64 ``(n, 2)`` array."""
+    return np.ascontiguousarray(points, dtype=np.float64)
 
 
 #: Douglas-Peucker tolerance of the interface and of the cut outlines, as a fraction of the
@@ -201,113 +126,36 @@ def _even_params(n_points: int) -> np.ndarray:
     """``np.linspace(0, 1, n_points)[1:-1]``, made once per ``n_points`` (read-only)."""
     even = _EVEN.get(n_points)
     if even is None:
-        even = np.linspace(0.0, 1.0, n_points)[1:-1].copy()
+        even = np.linspace(0.0, 1.0, max(n_points, 2))[1:-1].copy()
         even.flags.writeable = False
         _EVEN[n_points] = even
     return even
 
 
 def transverse_lines(alpha: np.ndarray, beta: np.ndarray, n_points: int,
-                     tolerance: float = 1e-9, chains: tuple | None = None) -> tuple[np.ndarray, np.ndarray]:
+                     tolerance: float = 1e-9) -> tuple[np.ndarray, np.ndarray]:
     """The transverse lines of section 2.3 / Fig. 3(c): end points on ``alpha`` and on ``beta``.
 
     The paper partitions the total crushed region into rectangles by lines across it. Here a
     line runs from every vertex of either chain, and from ``n_points`` evenly spaced points of
     each, to the nearest point of the other chain, so thin regions (every step after the first)
     are cut square across and their corners are kept. Lines are ordered along both chains
-    (a line that would cross another is dropped), from P to Q. ``chains`` is
-    ``_chain_data(alpha, beta)`` if already computed.
+    (a line that would cross another is dropped), from P to Q.
     """
-    c, d, sq, _, s_alpha, s_beta = _chain_data(alpha, beta) if chains is None else chains
-    na, nb = len(alpha), len(beta)
-    even = _even_params(n_points) if n_points > 2 else _even_params(2)
-    ne = len(even)
-    n_a = na + ne  # lines from alpha's own points (its vertices, then the even points) ...
-    n_all = n_a + nb + ne  # ... then from beta's
-    own = np.empty((n_all, 2))
-    s_own = np.empty(n_all)
-    own[:na] = alpha
-    own[n_a:n_a + nb] = beta
-    s_own[:na] = s_alpha
-    s_own[n_a:n_a + nb] = s_beta
-    if ne:
-        own[na:n_a, 0] = np.interp(even, s_alpha, alpha[:, 0])
-        own[na:n_a, 1] = np.interp(even, s_alpha, alpha[:, 1])
-        own[n_a + nb:, 0] = np.interp(even, s_beta, beta[:, 0])
-        own[n_a + nb:, 1] = np.interp(even, s_beta, beta[:, 1])
-        s_own[na:n_a] = even
-        s_own[n_a + nb:] = even
-    # the nearest points for both sets at once: alpha's points onto beta's segments (columns
-    # na.. of c's segments), beta's points onto alpha's (columns ..na-2); x and y apart, which
-    # is the same arithmetic as the sums over the last axis there (max(0, t) also turns a -0 into 0)
-    seg2 = np.where(sq > 0.0, sq, 1.0)
-    sx, sy, dx, dy = c[:-1, 0], c[:-1, 1], d[:, 0], d[:, 1]
-    ox, oy = own[:, 0:1], own[:, 1:2]
-    t = ((ox - sx) * dx + (oy - sy) * dy) / seg2
-    np.minimum(np.maximum(0.0, t, out=t), 1.0, out=t)
-    ex = ox - (sx + t * dx)
-    ey = oy - (sy + t * dy)
-    d2 = ex * ex + ey * ey
-    cols = np.concatenate((d2[:n_a, na:].argmin(axis=1) + na, d2[n_a:, :na - 1].argmin(axis=1)))
-    t = t.take(np.arange(0, n_all * len(sq), len(sq)) + cols)  # t[rows, cols]
-    foot = c.take(cols, axis=0) + t[:, None] * d.take(cols, axis=0)
-    s_cat = np.concatenate((s_alpha, s_beta))
-    lo = s_cat.take(cols)
-    par = lo + t * (s_cat.take(cols + 1) - lo)
-    a_pts = np.concatenate((own[:n_a], foot[n_a:]))
-    b_pts = np.concatenate((foot[:n_a], own[n_a:]))
-    a_s = np.concatenate((s_own[:n_a], par[n_a:]))
-    b_s = np.concatenate((par[:n_a], s_own[n_a:]))
-    order = np.lexsort((b_s, a_s + b_s))
-    keep = []
-    last_a = last_b = -1.0
-    low_a = low_b = -1.0 - tolerance
-    for i, ai, bi in zip(order.tolist(), a_s[order].tolist(), b_s[order].tolist()):
-        if ai >= low_a and bi >= low_b:
-            if keep and ai - last_a <= tolerance and bi - last_b <= tolerance:
-                continue  # the same line again
-            keep.append(i)
-            if ai > last_a:
-                last_a = ai
-                low_a = last_a - tolerance
-            if bi > last_b:
-                last_b = bi
-                low_b = last_b - tolerance
-    keep = np.array(keep)
-    a_pts, b_pts = a_pts.take(keep, axis=0), b_pts.take(keep, axis=0)
-    a_pts[0] = b_pts[0] = alpha[0]
-    a_pts[-1] = b_pts[-1] = alpha[-1]
-    return a_pts, b_pts
-
-
-def _simplified_subset(line: np.ndarray, tolerance: float) -> np.ndarray:
-    """Indices of the vertices that Douglas-Peucker at ``tolerance`` keeps (ends always)."""
-    n = len(line)
-    if n <= 2 or tolerance <= 0.0:
-        return np.arange(n)
-    kept = shapely.get_coordinates(shapely.linestrings(line).simplify(tolerance, preserve_topology=False))
-    # nearest vertex of the line to each kept vertex (its exact copy): the squared distances
-    # ((kept[:, None] - line[None]) ** 2).sum(axis=2), x and y apart
-    dx = kept[:, 0:1] - line[:, 0]
-    dy = kept[:, 1:2] - line[:, 1]
-    idx = (dx * dx + dy * dy).argmin(axis=1)
-    order = idx.tolist()
-    if order[0] == 0 and order[-1] == n - 1 and all(i < j for i, j in zip(order, order[1:])):
-        return idx  # already what np.unique would give
-    return np.unique(np.concatenate(([0, n - 1], idx)))
+    return kernels.transverse_lines(_ring(alpha), _ring(beta), _even_params(n_points), float(tolerance))
 
 
 def interface_line(alpha: np.ndarray, beta: np.ndarray, share_1: float, n_points: int,
-                   tolerance: float = 0.0, chains: tuple | None = None) -> tuple[np.ndarray, float]:
+                   tolerance: float = 0.0) -> tuple[np.ndarray, float]:
     """The folded interface between the vehicles, section 2.3 and Fig. 3(c).
 
     Transverse lines across the region (see :func:`transverse_lines`) are each divided at the
-    fraction ``w`` from their ``alpha`` end, and the division points make the folded line. The paper divides every line
-    in the ratio k2 : k1 and accepts that Eq. (9) then holds only approximately; here ``w`` is
-    solved so that A's part of the region has exactly ``share_1`` of its area (the shoelace
-    area is quadratic in ``w``), which is Eq. (9) to rounding. Lines that a polyline within
-    ``tolerance`` [m] of the full interface does not need are dropped first. ``chains`` is
-    ``_chain_data(alpha, beta)`` if already computed.
+    fraction ``w`` from their ``alpha`` end, and the division points make the folded line. The
+    paper divides every line in the ratio k2 : k1 and accepts that Eq. (9) then holds only
+    approximately; here ``w`` is solved so that A's part of the region has exactly ``share_1``
+    of its area (the shoelace area is quadratic in ``w``), which is Eq. (9) to rounding. Lines
+    that a polyline within ``tolerance`` [m] of the full interface does not need (Douglas-Peucker)
+    are dropped first.
 
     Returns
     -------
@@ -316,41 +164,8 @@ def interface_line(alpha: np.ndarray, beta: np.ndarray, share_1: float, n_points
     w : float
         The common division fraction.
     """
-    if share_1 >= 1.0:  # a rigid B: A takes all the crush, the interface is B's boundary
-        return beta.copy(), 1.0
-    if share_1 <= 0.0:
-        return alpha.copy(), 0.0
-    a_s, b_s = transverse_lines(alpha, beta, n_points, chains=chains)
-    d = b_s - a_s
-    if tolerance > 0.0 and len(a_s) > 2:
-        # only the lines that a polyline within the tolerance of the full one needs
-        keep = _simplified_subset(a_s + min(max(share_1, 0.0), 1.0) * d, tolerance)
-        if len(keep) < len(a_s):
-            a_s, b_s = a_s[keep], b_s[keep]
-            d = b_s - a_s
-
-    # f(w) = signed area of alpha (P -> Q) closed by the interface a_s + w d back to P:
-    # 2 f = S_alpha - sum_j cross(I_j, I_j+1) with I = a_s + w d, a quadratic in w
-    ax, ay, dx, dy = a_s[:, 0], a_s[:, 1], d[:, 0], d[:, 1]
-    s_alpha = float(alpha[:-1, 0] @ alpha[1:, 1] - alpha[1:, 0] @ alpha[:-1, 1])
-    s_aa = float(ax[:-1] @ ay[1:] - ax[1:] @ ay[:-1])
-    s_ad = float(ax[:-1] @ dy[1:] - dx[1:] @ ay[:-1] + dx[:-1] @ ay[1:] - ax[1:] @ dy[:-1])
-    s_dd = float(dx[:-1] @ dy[1:] - dx[1:] @ dy[:-1])
-    c0, c1, c2 = 0.5 * (s_alpha - s_aa), -0.5 * s_ad, -0.5 * s_dd
-    # A's part is f(w) (signed), B's the rest of the whole region (alpha, then beta back): Eq. (9)
-    target = share_1 * signed_area(np.concatenate((alpha, beta[-2:0:-1])))
-    w = share_1
-    if abs(c2) > 1e-12 * max(abs(c1), 1e-300):
-        disc = c1 * c1 - 4.0 * c2 * (c0 - target)
-        if disc >= 0.0:
-            r = math.sqrt(disc)
-            roots = [(-c1 + r) / (2.0 * c2), (-c1 - r) / (2.0 * c2)]
-            inside = [x for x in roots if -1e-9 <= x <= 1.0 + 1e-9]
-            if inside:
-                w = min(max(min(inside, key=lambda x: abs(x - share_1)), 0.0), 1.0)
-    elif abs(c1) > 0.0:
-        w = min(max((target - c0) / c1, 0.0), 1.0)
-    return a_s + w * d, w
+    return kernels.interface_line(_ring(alpha), _ring(beta), float(share_1), _even_params(n_points),
+                                  float(tolerance))
 
 
 def impact_plane_angle(interfaces: list[np.ndarray]) -> float:
@@ -521,14 +336,14 @@ def contact_impulse(
 
 
 def splice_outline(outline: np.ndarray, start: np.ndarray, end: np.ndarray,
-                   new_boundary: np.ndarray, ring: shapely.LinearRing | None = None) -> tuple[np.ndarray, int]:
+                   new_boundary: np.ndarray) -> tuple[np.ndarray, int]:
     """Replace the counter-clockwise boundary of ``outline`` from ``end`` to ``start`` by a polyline.
 
-    ``start`` and ``end`` lie on the outline's edges. The kept boundary runs
-    counter-clockwise from ``start`` to ``end``; ``new_boundary`` runs from ``end`` back to
-    ``start`` (its own end points are dropped, ``start`` and ``end`` are inserted once). This
-    cuts the crushed part off a vehicle in plan view (its outline is permanently cut back: the
-    body is plastic). ``ring`` is the outline as a shapely ring, if already built.
+    ``start`` and ``end`` lie on the outline's edges (a point off it is taken at its nearest
+    outline point). The kept boundary runs counter-clockwise from ``start`` to ``end``;
+    ``new_boundary`` runs from ``end`` back to ``start`` (its own end points are dropped,
+    ``start`` and ``end`` are inserted once). This cuts the crushed part off a vehicle in plan
+    view (its outline is permanently cut back: the body is plastic).
 
     Returns
     -------
@@ -537,47 +352,12 @@ def splice_outline(outline: np.ndarray, start: np.ndarray, end: np.ndarray,
     n_kept : int
         ``ring[:n_kept]`` is the kept boundary, from ``start`` to ``end``.
     """
-    return splice_outlines([(outline, start, end, new_boundary, ring)])[0]
+    ring, n_kept = kernels.splice(_ring(outline), _point(start), _point(end), _ring(new_boundary))
+    return ring, int(n_kept)
 
 
-def splice_outlines(cuts: list[tuple]) -> list[tuple[np.ndarray, int]]:
-    """:func:`splice_outline` of several outlines, ``(outline, start, end, new_boundary, ring)``
-    each, with one shapely call locating all the ends."""
-    rings = np.empty(2 * len(cuts), dtype=object)
-    for i, (outline, _, _, _, ring) in enumerate(cuts):
-        rings[2 * i] = rings[2 * i + 1] = shapely.linearrings(outline) if ring is None else ring
-    ends = np.concatenate([p for c in cuts for p in (c[1][None, :], c[2][None, :])])
-    dist = shapely.line_locate_point(rings, shapely.points(ends)).tolist()
-    return [_splice(outline, start, end, new_boundary, _locate(dist[2 * i:2 * i + 2], outline))
-            for i, (outline, start, end, new_boundary, _) in enumerate(cuts)]
-
-
-def _splice(outline: np.ndarray, start: np.ndarray, end: np.ndarray, new_boundary: np.ndarray,
-            located: list[tuple[int, float]]) -> tuple[np.ndarray, int]:
-    """:func:`splice_outline` with ``start`` and ``end`` located (:func:`locate_on_outline`)."""
-    (e_s, t_s), (e_e, t_e) = located
-    k = len(outline)
-    if e_s == e_e and t_e > t_s:
-        middle = outline[:0]
-    else:
-        n = (e_e - e_s) % k
-        if e_s == e_e:
-            n = k
-        # outline[(e_s + 1 + arange(n)) % k] by slices
-        last = e_s + n
-        middle = outline[e_s + 1:last + 1] if last < k else np.concatenate((outline[e_s + 1:], outline[:last + 1 - k]))
-    n_start = len(middle) + 2  # start, middle, end: the kept boundary before de-duplication
-    ring = np.concatenate((start[None, :], middle, end[None, :], new_boundary[1:-1]))
-    keep = np.sqrt(((np.concatenate((ring[1:], ring[:1])) - ring) ** 2).sum(axis=1)) > 1e-12
-    if np.count_nonzero(keep) == len(keep):
-        return ring, n_start  # no repeated points (the usual case)
-    if np.count_nonzero(keep[:n_start - 1]) < n_start - 1:
-        # repeated points in the kept boundary: drop the later of each pair first, then as below
-        kept = _dedupe(ring[:n_start])
-        n_start = len(kept)
-        ring = np.concatenate((kept, new_boundary[1:-1]))
-        keep = np.sqrt(((np.concatenate((ring[1:], ring[:1])) - ring) ** 2).sum(axis=1)) > 1e-12
-    return ring[keep], int(np.count_nonzero(keep[:n_start]))
+def _point(p: np.ndarray) -> np.ndarray:
+    return np.ascontiguousarray(p, dtype=np.float64).reshape(2)
 
 
 def simplify_kept(ring: np.ndarray, n_kept: int, tolerance: float) -> np.ndarray:
@@ -588,71 +368,12 @@ def simplify_kept(ring: np.ndarray, n_kept: int, tolerance: float) -> np.ndarray
     saw-tooth trace of a sliding corner (teeth about half a crush thickness high and one or two
     long, so their triangles are below a thickness squared) and keeps real corners, whose
     neighbours are far away -- unlike a distance tolerance (Douglas-Peucker), which would shave
-    a fresh dent's corner as soon as the dent is shallower than the tolerance.
+    a fresh dent's corner as soon as the dent is shallower than the tolerance. At most eight
+    passes, never two neighbours in one pass.
 
-    ``ring`` itself is returned when nothing goes. (Plain Python floats: the boundary has a
-    handful of vertices, too few for numpy to pay.)
+    ``ring`` itself is returned when nothing goes.
     """
-    if n_kept <= 4 or tolerance <= 0.0:
-        return ring
-    limit = 2.0 * tolerance * tolerance  # twice the area: compare with |cross|
-    kept = ring[:n_kept].tolist()
-    changed = False
-    for _ in range(8):
-        if len(kept) <= 4:
-            break
-        cross = [abs((x1 - x0) * (y2 - y0) - (y1 - y0) * (x2 - x0))
-                 for (x0, y0), (x1, y1), (x2, y2) in zip(kept, kept[1:], kept[2:])]
-        small = [c < limit for c in cross]
-        if not any(small):
-            break
-        # never two neighbours in one pass (their triangles share an edge); keep the smaller
-        last = len(cross) - 1
-        out = [kept[0]]
-        for i, c in enumerate(cross):
-            if small[i] and not (i > 0 and small[i - 1] and cross[i - 1] <= c) \
-                    and not (i < last and small[i + 1] and cross[i + 1] < c):
-                continue  # vertex i + 1 goes
-            out.append(kept[i + 1])
-        if len(out) == len(kept) - 1:
-            break  # nothing went
-        out.append(kept[-1])
-        kept = out
-        changed = True
-    if not changed:
-        return ring
-    return np.concatenate((np.array(kept), ring[n_kept:]))
-
-
-def _dedupe(points: np.ndarray) -> np.ndarray:
-    step = np.sqrt((np.diff(points, axis=0) ** 2).sum(axis=1))
-    return points[np.concatenate(([True], step > 1e-12))]
-
-
-def locate_on_outline(points: np.ndarray, outline: np.ndarray,
-                      ring: shapely.LinearRing | None = None) -> list[tuple[int, float]]:
-    """For points on a closed outline: the edge each lies on and the parameter along it.
-
-    Edge ``j`` runs from ``outline[j]`` to ``outline[(j + 1) % n]``; a point off the outline is
-    located at its nearest outline point. ``ring`` is the outline as a shapely ring, if already
-    built.
-    """
-    if ring is None:
-        ring = shapely.linearrings(outline)
-    return _locate(shapely.line_locate_point(ring, shapely.points(points)).tolist(), outline)
-
-
-def _locate(dist: list[float], outline: np.ndarray) -> list[tuple[int, float]]:
-    """:func:`locate_on_outline` from the points' distances along the closed outline."""
-    seg = np.sqrt(((np.concatenate((outline[1:], outline[:1])) - outline) ** 2).sum(axis=1)).tolist()
-    cum = [0.0, *itertools.accumulate(seg)]  # np.cumsum, the same sequential sums
-    last = len(outline) - 1
-    out = []
-    for d in dist:
-        j = min(bisect.bisect_right(cum, d) - 1, last)  # np.searchsorted(cum, d, "right") - 1
-        t = (d - cum[j]) / seg[j] if seg[j] > 0.0 else 0.0
-        out.append((j, min(max(t, 0.0), 1.0)))
-    return out
+    return kernels.simplify_kept(_ring(ring), int(n_kept), float(tolerance))
 
 
 @dataclass(frozen=True)
@@ -673,58 +394,37 @@ class CrushSplit:
 def split_crushed_region(
     overlap_rings: list[np.ndarray], outline_a: np.ndarray, outline_b: np.ndarray,
     share_1: float, n_points: int, relative_tolerance: float | None = None,
-    rings: tuple | None = None,
 ) -> CrushSplit:
     """Divide the overlap polygons between the vehicles by the folded interface, Eq. (9).
 
-    ``relative_tolerance`` (default :data:`INTERFACE_TOLERANCE`) thins each interface at that
-    fraction of its region's crush thickness. ``rings`` are shapely rings of the two outlines
-    if already built (see :func:`boundary_chains`).
+    Each polygon's chains (:func:`boundary_chains`), its crush thickness (area over the longer
+    chain's length) and its interface (:func:`interface_line`, thinned at
+    ``relative_tolerance`` -- default :data:`INTERFACE_TOLERANCE` -- times that thickness, at
+    least :data:`MIN_INTERFACE_TOLERANCE`). The parts' centroids are area-weighted over the
+    polygons.
     """
     if relative_tolerance is None:
         relative_tolerance = INTERFACE_TOLERANCE
-    interfaces, reg1, reg2 = [], [], []
+    outline_a, outline_b = _ring(outline_a), _ring(outline_b)
+    even = _even_params(n_points)
+    interfaces, reg1, reg2, tolerances = [], [], [], []
     a1 = a2 = 0.0
     m1 = [0.0, 0.0]  # area moments of the crushed parts
     m2 = [0.0, 0.0]
-    tolerances = []
     for ring in overlap_rings:
-        alpha, beta = boundary_chains(ring, outline_a, outline_b, rings)
-        chains = _chain_data(alpha, beta)
-        na = len(alpha)
-        thickness = crush_thickness(ring, alpha, beta, (chains[3][:na - 1], chains[3][na:]))
-        inter, _ = interface_line(alpha, beta, share_1, n_points,
-                                  max(relative_tolerance * thickness, MIN_INTERFACE_TOLERANCE), chains)
-        tolerances.append(thickness)
-        back = inter[-2:0:-1]
-        r1 = np.concatenate((alpha, back))
-        r2 = np.concatenate((beta, back))
-        s1, s2 = abs(signed_area(r1)), abs(signed_area(r2))
+        inter, r1, r2, s1, s2, c1x, c1y, c2x, c2y, thickness = kernels.split_ring(
+            _ring(ring), outline_a, outline_b, float(share_1), even, float(relative_tolerance),
+            MIN_INTERFACE_TOLERANCE)
         interfaces.append(inter)
         reg1.append(r1)
         reg2.append(r2)
-        if s1 > 0.0:
-            cx, cy = polygon_centroid_xy(r1) or polygon_centroid(r1).tolist()
-            m1[0] += s1 * cx
-            m1[1] += s1 * cy
-        if s2 > 0.0:
-            cx, cy = polygon_centroid_xy(r2) or polygon_centroid(r2).tolist()
-            m2[0] += s2 * cx
-            m2[1] += s2 * cy
+        tolerances.append(thickness)
+        m1[0] += s1 * c1x
+        m1[1] += s1 * c1y
+        m2[0] += s2 * c2x
+        m2[1] += s2 * c2y
         a1 += s1
         a2 += s2
     c1 = np.array([m1[0] / a1, m1[1] / a1]) if a1 > 0.0 else np.mean([r.mean(axis=0) for r in reg1], axis=0)
     c2 = np.array([m2[0] / a2, m2[1] / a2]) if a2 > 0.0 else np.mean([r.mean(axis=0) for r in reg2], axis=0)
     return CrushSplit(a1 + a2, a1, a2, interfaces, c1, c2, reg1, reg2, tolerances)
-
-
-def crush_thickness(ring: np.ndarray, alpha: np.ndarray, beta: np.ndarray,
-                    segment_lengths: tuple | None = None) -> float:
-    """[m] mean thickness of one overlap polygon: its area over the longer chain's length.
-
-    ``segment_lengths`` are the two chains' segment lengths if already known.
-    """
-    if segment_lengths is None:
-        segment_lengths = [np.sqrt((np.diff(c, axis=0) ** 2).sum(axis=1)) for c in (alpha, beta)]
-    length = max(float(seg.sum()) for seg in segment_lengths)
-    return abs(signed_area(ring)) / length if length > 0.0 else 0.0

@@ -19,7 +19,8 @@ import numpy as np
 import shapely
 from shapely.geometry.polygon import orient
 
-from recon.geometry import as_outline, outline_polygon, polygonal_parts, rotation, signed_area
+from recon.geometry import as_outline, outline_polygon, polygonal_parts, rotation
+from recon.geometry_kernels import is_simple_ring, ring_signed_area
 from recon.impact import crush
 from recon.impact.base import ImpactStep, Participant
 from recon.impact.contact import a_to_b, overlap_geometry
@@ -53,7 +54,7 @@ class _Shape:
     def __init__(self, outline: np.ndarray, area: float | None = None, polygon: shapely.Polygon | None = None):
         self.outline = outline
         self.key = outline.tobytes()  # the cache holds only while the array is unchanged
-        self.area = signed_area(outline) if area is None else area
+        self.area = ring_signed_area(np.ascontiguousarray(outline, dtype=np.float64)) if area is None else area
         self.polygon = polygon
 
     def get_polygon(self) -> shapely.Polygon:
@@ -107,12 +108,12 @@ class IncrementalImpact:
         """One time step of procedure 2.6."""
         shape_a = _outline_shape(state, "a", a.outline)
         shape_b = _outline_shape(state, "b", b.outline)
-        b_in_a, rings, poly_a, poly_b = overlap_geometry(a, b, shape_a.get_polygon())
+        b_in_a, rings, _, _ = overlap_geometry(a, b, shape_a.get_polygon())
         if not rings:  # Eq. (10): no new crushed area -> the impact ends
             return ImpactStep(contact=False, finished=True, impulse=np.zeros(2))
         share_a = crush.crush_share(a.stiffness, b.stiffness)
         split = crush.split_crushed_region(rings, a.outline, b_in_a, share_a, self.interface_points,
-                                           self.interface_tolerance, (poly_a.exterior, poly_b.exterior))
+                                           self.interface_tolerance)
         state.total_crushed_area += split.area
         state.crushed_area_a += split.area_1
         state.crushed_area_b += split.area_2
@@ -168,24 +169,12 @@ class IncrementalImpact:
         """
         new_a, new_b = a.outline, b.outline
         kept_a = kept_b = 0
-        # the outlines' rings from their cached polygons (shapely.linearrings(outline) otherwise)
-        ring_a = shape_a.get_polygon().exterior if cut_a else None
-        ring_b = shape_b.get_polygon().exterior if cut_b else None
         for inter in split.interfaces:
-            cuts = []
             if cut_a:
-                cuts.append((new_a, inter[-1], inter[0], inter, ring_a))
+                new_a, kept_a = crush.splice_outline(new_a, inter[-1], inter[0], inter)
             if cut_b:
                 inter_b = a_to_b(inter, a, b)
-                cuts.append((new_b, inter_b[0], inter_b[-1], inter_b[::-1], ring_b))
-            if not cuts:
-                break
-            spliced = crush.splice_outlines(cuts)
-            if cut_a:
-                new_a, kept_a = spliced[0]
-            if cut_b:
-                new_b, kept_b = spliced[-1]
-            ring_a = ring_b = None  # the outlines have changed
+                new_b, kept_b = crush.splice_outline(new_b, inter_b[0], inter_b[-1], inter_b[::-1])
         tol = max(self.kept_tolerance * min(split.tolerances), crush.MIN_KEPT_TOLERANCE)
         out_a = out_b = None
         if cut_a:
@@ -198,22 +187,18 @@ class IncrementalImpact:
     @staticmethod
     def _checked(new: np.ndarray, n_kept: int, tol: float, old: _Shape, regions: Callable[[], list],
                  crushed: float, state: IncrementalState, who: str) -> tuple[np.ndarray, shapely.Polygon | None]:
-        """The spliced outline if it is a valid polygon that lost exactly ``crushed``, else a shapely cut.
+        """The spliced outline if it is a simple ring that lost exactly ``crushed``, else a shapely cut.
 
         The kept boundary of a good splice is then simplified at ``tol`` [m] if the result is
-        valid. ``regions()`` gives the crushed parts (body axes) for the shapely fallback.
-        Returns the outline and its polygon when one was built for the checks.
+        still simple. ``regions()`` gives the crushed parts (body axes) for the shapely fallback.
+        Returns the outline and its polygon if one was built (None: built when needed).
         """
         expect = abs(old.area) - crushed
-        if len(new) >= 3:
-            poly = outline_polygon(new)
-            if poly.is_valid and abs(poly.area - expect) <= 1e-9 + 1e-6 * crushed:
-                simple = crush.simplify_kept(new, n_kept, tol)
-                if len(simple) < len(new) and len(simple) >= 3:
-                    poly_simple = outline_polygon(simple)
-                    if poly_simple.is_valid:
-                        return simple, poly_simple
-                return new, poly
+        if len(new) >= 3 and is_simple_ring(new) and abs(abs(ring_signed_area(new)) - expect) <= 1e-9 + 1e-6 * crushed:
+            simple = crush.simplify_kept(new, n_kept, tol)
+            if 3 <= len(simple) < len(new) and is_simple_ring(simple):
+                return simple, None
+            return new, None
         state.repairs.append(who)
         cut = old.get_polygon()
         for r in regions():

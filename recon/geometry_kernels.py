@@ -1,0 +1,286 @@
+"""Compiled arithmetic on small plan-view polygons (numba): rings in, numbers out.
+
+An impact step works on outlines of a few dozen vertices, where a numpy or shapely call costs
+more in overhead (about a microsecond each) than in arithmetic. These kernels do that
+arithmetic in compiled loops. Conventions, shared by every function here:
+
+* a *ring* is a C-contiguous ``(n, 2)`` float64 array, unclosed (the last vertex is not a copy
+  of the first), edge ``j`` running from ``ring[j]`` to ``ring[(j + 1) % n]``;
+* a *line* (polyline) is an ``(n, 2)`` array whose ``n - 1`` segments join consecutive rows;
+* squared distances are compared wherever only the order matters.
+
+They are compiled on first use and cached on disk (numba ``cache=True``); setting the
+environment variable ``NUMBA_DISABLE_JIT=1`` runs them as plain Python, for debugging.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numba
+import numpy as np
+
+__all__ = [
+    "jit",
+    "point_segment_distance2",
+    "ring_distance2",
+    "ring_signed_area",
+    "line_signed_area_sum",
+    "ring_centroid",
+    "locate_on_ring",
+    "douglas_peucker_keep",
+    "is_simple_ring",
+    "degenerate_vertex_mask",
+    "drop_degenerate_vertices",
+]
+
+#: compile without Python's division-by-zero checks (numpy's semantics) and cache on disk
+jit = numba.njit(cache=True, nogil=True, error_model="numpy")
+
+
+@jit
+def point_segment_distance2(px: float, py: float, ax: float, ay: float, bx: float, by: float) -> float:
+    """Squared distance from ``(px, py)`` to the segment ``(ax, ay) -> (bx, by)``."""
+    dx = bx - ax
+    dy = by - ay
+    l2 = dx * dx + dy * dy
+    t = 0.0
+    if l2 > 0.0:
+        t = ((px - ax) * dx + (py - ay) * dy) / l2
+        t = min(max(t, 0.0), 1.0)
+    ex = px - (ax + t * dx)
+    ey = py - (ay + t * dy)
+    return ex * ex + ey * ey
+
+
+@jit
+def ring_distance2(px: float, py: float, ring: np.ndarray) -> float:
+    """Squared distance from a point to the boundary of a closed ring."""
+    n = ring.shape[0]
+    best = math.inf
+    for j in range(n):
+        k = j + 1 if j + 1 < n else 0
+        d = point_segment_distance2(px, py, ring[j, 0], ring[j, 1], ring[k, 0], ring[k, 1])
+        if d < best:
+            best = d
+    return best
+
+
+@jit
+def ring_signed_area(ring: np.ndarray) -> float:
+    """Shoelace signed area of a ring [m^2]; positive when counter-clockwise."""
+    n = ring.shape[0]
+    s = 0.0
+    for i in range(n):
+        k = i + 1 if i + 1 < n else 0
+        s += ring[i, 0] * ring[k, 1] - ring[k, 0] * ring[i, 1]
+    return 0.5 * s
+
+
+@jit
+def line_signed_area_sum(line: np.ndarray) -> float:
+    """``sum_j cross(p_j, p_j+1)`` over a polyline's segments: the shoelace sum without the
+    closing edge (twice the signed area once that edge's term is added)."""
+    s = 0.0
+    for i in range(line.shape[0] - 1):
+        s += line[i, 0] * line[i + 1, 1] - line[i + 1, 0] * line[i, 1]
+    return s
+
+
+@jit
+def ring_centroid(ring: np.ndarray) -> tuple[float, float]:
+    """Area centroid of a simple ring (either orientation); the vertex mean if it has no area."""
+    n = ring.shape[0]
+    s = sx = sy = 0.0
+    for i in range(n):
+        k = i + 1 if i + 1 < n else 0
+        x, y, xn, yn = ring[i, 0], ring[i, 1], ring[k, 0], ring[k, 1]
+        cross = x * yn - xn * y
+        s += cross
+        sx += (x + xn) * cross
+        sy += (y + yn) * cross
+    a = 0.5 * s
+    if abs(a) < 1e-300:
+        mx = my = 0.0
+        for i in range(n):
+            mx += ring[i, 0]
+            my += ring[i, 1]
+        return mx / n, my / n
+    return sx / (6.0 * a), sy / (6.0 * a)
+
+
+@jit
+def locate_on_ring(px: float, py: float, ring: np.ndarray) -> tuple[int, float]:
+    """The edge ``j`` of a closed ring nearest to a point, and the parameter ``t`` in [0, 1) of the
+    point's projection along it.
+
+    The first nearest edge wins; a point at a vertex is located at the start (``t = 0``) of the
+    edge leaving it, as a distance along the ring would place it.
+    """
+    n = ring.shape[0]
+    best = math.inf
+    best_j = 0
+    best_t = 0.0
+    for j in range(n):
+        k = j + 1 if j + 1 < n else 0
+        ax, ay = ring[j, 0], ring[j, 1]
+        dx = ring[k, 0] - ax
+        dy = ring[k, 1] - ay
+        l2 = dx * dx + dy * dy
+        t = 0.0
+        if l2 > 0.0:
+            t = min(max(((px - ax) * dx + (py - ay) * dy) / l2, 0.0), 1.0)
+        ex = px - (ax + t * dx)
+        ey = py - (ay + t * dy)
+        d = ex * ex + ey * ey
+        if d < best:
+            best, best_j, best_t = d, j, t
+    if best_t >= 1.0:  # at the vertex ending the edge: the start of the next non-empty edge
+        best_j = best_j + 1 if best_j + 1 < n else 0
+        best_t = 0.0
+    return best_j, best_t
+
+
+@jit
+def douglas_peucker_keep(line: np.ndarray, tolerance: float) -> np.ndarray:
+    """Indices of the vertices Douglas-Peucker at ``tolerance`` [m] keeps (both ends always).
+
+    The distance of a vertex is to the segment joining the section's ends (as GEOS measures it);
+    a section whose farthest vertex is within the tolerance is flattened.
+    """
+    n = line.shape[0]
+    keep = np.ones(n, dtype=np.bool_)
+    if n > 2 and tolerance > 0.0:
+        tol2 = tolerance * tolerance
+        stack = np.empty((n, 2), dtype=np.int64)
+        stack[0, 0], stack[0, 1] = 0, n - 1
+        top = 1
+        while top > 0:
+            top -= 1
+            i, j = stack[top, 0], stack[top, 1]
+            if j <= i + 1:
+                continue
+            far, far_d = i, -1.0
+            for k in range(i + 1, j):
+                d = point_segment_distance2(line[k, 0], line[k, 1], line[i, 0], line[i, 1], line[j, 0], line[j, 1])
+                if d > far_d:
+                    far, far_d = k, d
+            if far_d <= tol2:
+                for k in range(i + 1, j):
+                    keep[k] = False
+            else:
+                stack[top, 0], stack[top, 1] = far, j
+                stack[top + 1, 0], stack[top + 1, 1] = i, far
+                top += 2
+    return np.nonzero(keep)[0]
+
+
+@jit
+def _orient(ax: float, ay: float, bx: float, by: float, cx: float, cy: float) -> float:
+    return (bx - ax) * (cy - ay) - (by - ay) * (cx - ax)
+
+
+@jit
+def _on_segment(ax: float, ay: float, bx: float, by: float, px: float, py: float) -> bool:
+    """``p``, collinear with ``a -> b``, lies within the segment's bounding box."""
+    return min(ax, bx) <= px <= max(ax, bx) and min(ay, by) <= py <= max(ay, by)
+
+
+@jit
+def _segments_meet(ax: float, ay: float, bx: float, by: float,
+                   cx: float, cy: float, dx: float, dy: float) -> bool:
+    """The closed segments ``a -> b`` and ``c -> d`` have a point in common."""
+    o1 = _orient(ax, ay, bx, by, cx, cy)
+    o2 = _orient(ax, ay, bx, by, dx, dy)
+    o3 = _orient(cx, cy, dx, dy, ax, ay)
+    o4 = _orient(cx, cy, dx, dy, bx, by)
+    if ((o1 > 0.0 and o2 < 0.0) or (o1 < 0.0 and o2 > 0.0)) and ((o3 > 0.0 and o4 < 0.0) or (o3 < 0.0 and o4 > 0.0)):
+        return True
+    return ((o1 == 0.0 and _on_segment(ax, ay, bx, by, cx, cy))
+            or (o2 == 0.0 and _on_segment(ax, ay, bx, by, dx, dy))
+            or (o3 == 0.0 and _on_segment(cx, cy, dx, dy, ax, ay))
+            or (o4 == 0.0 and _on_segment(cx, cy, dx, dy, bx, by)))
+
+
+@jit
+def is_simple_ring(ring: np.ndarray) -> bool:
+    """A ring of at least three vertices with no repeated vertex, no edge meeting a non-adjacent
+    edge and no spike (an edge doubling back along the previous one): a valid polygon shell.
+
+    Touching counts as meeting (a shell that touches itself is not valid in the OGC sense that
+    shapely's ``is_valid`` checks). O(n^2) in the vertices, for the small outlines of a step.
+    """
+    n = ring.shape[0]
+    if n < 3:
+        return False
+    for i in range(n):
+        k = i + 1 if i + 1 < n else 0
+        if ring[i, 0] == ring[k, 0] and ring[i, 1] == ring[k, 1]:
+            return False
+        # adjacent edges i -> k -> m meet only at k unless they are collinear and fold back
+        m = k + 1 if k + 1 < n else 0
+        ex, ey = ring[k, 0] - ring[i, 0], ring[k, 1] - ring[i, 1]
+        fx, fy = ring[m, 0] - ring[k, 0], ring[m, 1] - ring[k, 1]
+        if ex * fy - ey * fx == 0.0 and ex * fx + ey * fy < 0.0:
+            return False
+    for i in range(n):
+        i1 = i + 1 if i + 1 < n else 0
+        ax, ay, bx, by = ring[i, 0], ring[i, 1], ring[i1, 0], ring[i1, 1]
+        lo_x, hi_x = min(ax, bx), max(ax, bx)
+        lo_y, hi_y = min(ay, by), max(ay, by)
+        for j in range(i + 2, n):
+            j1 = j + 1 if j + 1 < n else 0
+            if j1 == i:  # edge j ends where edge i starts: adjacent
+                continue
+            cx, cy, dx, dy = ring[j, 0], ring[j, 1], ring[j1, 0], ring[j1, 1]
+            if max(cx, dx) < lo_x or min(cx, dx) > hi_x or max(cy, dy) < lo_y or min(cy, dy) > hi_y:
+                continue
+            if _segments_meet(ax, ay, bx, by, cx, cy, dx, dy):
+                return False
+    return True
+
+
+@jit
+def degenerate_vertex_mask(ring: np.ndarray, eps: float) -> np.ndarray:
+    """Vertices whose incoming edge is empty or whose two edges are parallel to within ``eps``
+    (the sine of the angle between them): repeated points, straight-run vertices and spikes."""
+    n = ring.shape[0]
+    bad = np.zeros(n, dtype=np.bool_)
+    for i in range(n):
+        p = i - 1 if i > 0 else n - 1
+        k = i + 1 if i + 1 < n else 0
+        ex, ey = ring[i, 0] - ring[p, 0], ring[i, 1] - ring[p, 1]
+        fx, fy = ring[k, 0] - ring[i, 0], ring[k, 1] - ring[i, 1]
+        le = math.sqrt(ex * ex + ey * ey)
+        lf = math.sqrt(fx * fx + fy * fy)
+        bad[i] = le <= 1e-12 or abs(ex * fy - ey * fx) <= eps * le * lf
+    return bad
+
+
+@jit
+def drop_degenerate_vertices(ring: np.ndarray, eps: float) -> np.ndarray:
+    """Remove degenerate vertices (see :func:`degenerate_vertex_mask`) until none is left or three
+    vertices remain, the first of each run of them per pass, so that spikes fold up cleanly."""
+    while ring.shape[0] > 3:
+        bad = degenerate_vertex_mask(ring, eps)
+        n = ring.shape[0]
+        count = 0
+        for i in range(n):
+            if bad[i]:
+                count += 1
+        if count == 0:
+            break
+        drop = np.zeros(n, dtype=np.bool_)
+        if count == n:
+            drop[0] = True
+        else:
+            for i in range(n):
+                drop[i] = bad[i] and not bad[i - 1 if i > 0 else n - 1]
+        out = np.empty((n - np.count_nonzero(drop), 2))
+        r = 0
+        for i in range(n):
+            if not drop[i]:
+                out[r, 0], out[r, 1] = ring[i, 0], ring[i, 1]
+                r += 1
+        ring = out
+    return ring

@@ -1,0 +1,403 @@
+"""Compiled kernels of the crush geometry of sections 2.3-2.4 (numba).
+
+The arithmetic behind :mod:`recon.impact.crush`, which documents the physics and the
+conventions (chains ``alpha`` on A and ``beta`` on B, both from P to Q; rings as in
+:mod:`recon.geometry_kernels`). Each kernel here is the compiled loop of the function of the
+same name there; call those, not these.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from recon.geometry_kernels import (
+    douglas_peucker_keep,
+    jit,
+    line_signed_area_sum,
+    locate_on_ring,
+    ring_centroid,
+    ring_distance2,
+    ring_signed_area,
+)
+
+_DUPLICATE = 1e-12  #: [m] points closer than this are one point
+
+
+@jit
+def chain_ends(ring: np.ndarray, outline_a: np.ndarray, outline_b: np.ndarray) -> tuple[int, int]:
+    """Indices of P and Q in an overlap ring: where its boundary passes from B's outline to A's
+    and back (see ``crush.boundary_chains``).
+
+    Each edge belongs to the outline nearer to its midpoint (A on a tie). With more than two
+    changes of outline, P and Q are the two change points farthest apart, P starting the run
+    with more of A's boundary.
+    """
+    k = ring.shape[0]
+    on_a = np.empty(k, dtype=np.bool_)
+    for i in range(k):
+        j = i + 1 if i + 1 < k else 0
+        mx = 0.5 * (ring[i, 0] + ring[j, 0])
+        my = 0.5 * (ring[i, 1] + ring[j, 1])
+        on_a[i] = ring_distance2(mx, my, outline_a) <= ring_distance2(mx, my, outline_b)
+    changes = np.empty(k, dtype=np.int64)
+    n_changes = 0
+    for i in range(k):
+        if on_a[i] != on_a[i - 1 if i > 0 else k - 1]:  # vertex i starts a run
+            changes[n_changes] = i
+            n_changes += 1
+    if n_changes == 2:
+        if on_a[changes[0]]:
+            return changes[0], changes[1]
+        return changes[1], changes[0]
+    if n_changes < 2:
+        n_changes = k
+        for i in range(k):
+            changes[i] = i
+    i_p, i_q, far = changes[0], changes[0], -1.0
+    for u in range(n_changes):
+        for v in range(n_changes):
+            dx = ring[changes[u], 0] - ring[changes[v], 0]
+            dy = ring[changes[u], 1] - ring[changes[v], 1]
+            d = dx * dx + dy * dy
+            if d > far:
+                i_p, i_q, far = changes[u], changes[v], d
+    if _run_length_on(ring, on_a, i_q, i_p) > _run_length_on(ring, on_a, i_p, i_q):
+        return i_q, i_p
+    return i_p, i_q
+
+
+@jit
+def _run_length_on(ring: np.ndarray, on_a: np.ndarray, i: int, j: int) -> float:
+    """Length of A's edges on the way from vertex ``i`` forward to vertex ``j``."""
+    k = ring.shape[0]
+    total = 0.0
+    for step in range((j - i) % k):
+        e = (i + step) % k
+        if on_a[e]:
+            f = e + 1 if e + 1 < k else 0
+            total += math.sqrt((ring[f, 0] - ring[e, 0]) ** 2 + (ring[f, 1] - ring[e, 1]) ** 2)
+    return total
+
+
+@jit
+def ring_slice(ring: np.ndarray, i: int, j: int) -> np.ndarray:
+    """Vertices ``ring[i], ring[i+1], ..., ring[j]`` going forward, wrapping around (a copy)."""
+    k = ring.shape[0]
+    n = (j - i) % k + 1
+    out = np.empty((n, 2))
+    for r in range(n):
+        s = (i + r) % k
+        out[r, 0], out[r, 1] = ring[s, 0], ring[s, 1]
+    return out
+
+
+@jit
+def boundary_chains(ring: np.ndarray, outline_a: np.ndarray, outline_b: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """``alpha`` (on A) and ``beta`` (on B), both from P to Q."""
+    i_p, i_q = chain_ends(ring, outline_a, outline_b)
+    alpha = ring_slice(ring, i_p, i_q)
+    beta = ring_slice(ring, i_q, i_p)[::-1].copy()
+    return alpha, beta
+
+
+@jit
+def arc_parameters(chain: np.ndarray) -> np.ndarray:
+    """Normalised arc length (0 at the first vertex, 1 at the last) of each vertex."""
+    n = chain.shape[0]
+    s = np.empty(n)
+    s[0] = 0.0
+    for i in range(1, n):
+        s[i] = s[i - 1] + math.sqrt((chain[i, 0] - chain[i - 1, 0]) ** 2 + (chain[i, 1] - chain[i - 1, 1]) ** 2)
+    total = s[n - 1]
+    if total > 0.0:
+        for i in range(n):
+            s[i] /= total
+    else:
+        for i in range(n):
+            s[i] = i / (n - 1) if n > 1 else 0.0
+    return s
+
+
+@jit
+def chain_length(chain: np.ndarray) -> float:
+    total = 0.0
+    for i in range(1, chain.shape[0]):
+        total += math.sqrt((chain[i, 0] - chain[i - 1, 0]) ** 2 + (chain[i, 1] - chain[i - 1, 1]) ** 2)
+    return total
+
+
+@jit
+def _interp(x: float, s: np.ndarray, chain: np.ndarray) -> tuple[float, float]:
+    """The point of ``chain`` at normalised arc length ``x`` (np.interp on both coordinates)."""
+    n = s.shape[0]
+    if x <= s[0]:
+        return chain[0, 0], chain[0, 1]
+    if x >= s[n - 1]:
+        return chain[n - 1, 0], chain[n - 1, 1]
+    lo, hi = 0, n - 1  # s[lo] <= x < s[hi]
+    while hi - lo > 1:
+        mid = (lo + hi) // 2
+        if s[mid] <= x:
+            lo = mid
+        else:
+            hi = mid
+    w = (x - s[lo]) / (s[hi] - s[lo])
+    return chain[lo, 0] + w * (chain[hi, 0] - chain[lo, 0]), chain[lo, 1] + w * (chain[hi, 1] - chain[lo, 1])
+
+
+@jit
+def _nearest_on_chain(px: float, py: float, chain: np.ndarray, s: np.ndarray) -> tuple[float, float, float]:
+    """The nearest point of a chain to ``(px, py)`` (the first nearest segment), and its arc parameter."""
+    best, fx, fy, fs = math.inf, chain[0, 0], chain[0, 1], s[0]
+    for j in range(chain.shape[0] - 1):
+        ax, ay = chain[j, 0], chain[j, 1]
+        dx, dy = chain[j + 1, 0] - ax, chain[j + 1, 1] - ay
+        l2 = dx * dx + dy * dy
+        t = ((px - ax) * dx + (py - ay) * dy) / (l2 if l2 > 0.0 else 1.0)
+        t = min(max(0.0, t), 1.0)
+        qx, qy = ax + t * dx, ay + t * dy
+        d = (px - qx) * (px - qx) + (py - qy) * (py - qy)
+        if d < best:
+            best, fx, fy, fs = d, qx, qy, s[j] + t * (s[j + 1] - s[j])
+    return fx, fy, fs
+
+
+@jit
+def transverse_lines(alpha: np.ndarray, beta: np.ndarray, even: np.ndarray,
+                     tolerance: float) -> tuple[np.ndarray, np.ndarray]:
+    """End points on ``alpha`` and on ``beta`` of the transverse lines, ordered from P to Q.
+
+    A line from every vertex of either chain and from each ``even`` arc parameter on it to the
+    nearest point of the other chain; sorted by the sum, then by ``beta``'s, of the two end
+    parameters; a line that would cross one kept before it, or repeat it within ``tolerance``,
+    is dropped.
+    """
+    na, nb, ne = alpha.shape[0], beta.shape[0], even.shape[0]
+    s_alpha, s_beta = arc_parameters(alpha), arc_parameters(beta)
+    n_all = na + nb + 2 * ne
+    a_pts = np.empty((n_all, 2))
+    b_pts = np.empty((n_all, 2))
+    a_s = np.empty(n_all)
+    b_s = np.empty(n_all)
+    r = 0
+    for i in range(na + ne):  # lines from alpha's own points: its vertices, then the even points
+        if i < na:
+            px, py, ps = alpha[i, 0], alpha[i, 1], s_alpha[i]
+        else:
+            ps = even[i - na]
+            px, py = _interp(ps, s_alpha, alpha)
+        fx, fy, fs = _nearest_on_chain(px, py, beta, s_beta)
+        a_pts[r, 0], a_pts[r, 1], a_s[r] = px, py, ps
+        b_pts[r, 0], b_pts[r, 1], b_s[r] = fx, fy, fs
+        r += 1
+    for i in range(nb + ne):  # ... then from beta's
+        if i < nb:
+            px, py, ps = beta[i, 0], beta[i, 1], s_beta[i]
+        else:
+            ps = even[i - nb]
+            px, py = _interp(ps, s_beta, beta)
+        fx, fy, fs = _nearest_on_chain(px, py, alpha, s_alpha)
+        a_pts[r, 0], a_pts[r, 1], a_s[r] = fx, fy, fs
+        b_pts[r, 0], b_pts[r, 1], b_s[r] = px, py, ps
+        r += 1
+    # stable order by (a_s + b_s, b_s): insertion sort, a few dozen lines
+    order = np.arange(n_all)
+    key = a_s + b_s
+    for i in range(1, n_all):
+        o = order[i]
+        j = i - 1
+        while j >= 0 and (key[order[j]] > key[o] or (key[order[j]] == key[o] and b_s[order[j]] > b_s[o])):
+            order[j + 1] = order[j]
+            j -= 1
+        order[j + 1] = o
+    keep = np.empty(n_all, dtype=np.int64)
+    n_keep = 0
+    last_a = last_b = -1.0
+    low_a = low_b = -1.0 - tolerance
+    for i in order:
+        ai, bi = a_s[i], b_s[i]
+        if ai >= low_a and bi >= low_b:
+            if n_keep > 0 and ai - last_a <= tolerance and bi - last_b <= tolerance:
+                continue  # the same line again
+            keep[n_keep] = i
+            n_keep += 1
+            if ai > last_a:
+                last_a = ai
+                low_a = last_a - tolerance
+            if bi > last_b:
+                last_b = bi
+                low_b = last_b - tolerance
+    a_out = np.empty((n_keep, 2))
+    b_out = np.empty((n_keep, 2))
+    for r in range(n_keep):
+        a_out[r, 0], a_out[r, 1] = a_pts[keep[r], 0], a_pts[keep[r], 1]
+        b_out[r, 0], b_out[r, 1] = b_pts[keep[r], 0], b_pts[keep[r], 1]
+    for out in (a_out, b_out):
+        out[0, 0], out[0, 1] = alpha[0, 0], alpha[0, 1]
+        out[n_keep - 1, 0], out[n_keep - 1, 1] = alpha[na - 1, 0], alpha[na - 1, 1]
+    return a_out, b_out
+
+
+@jit
+def interface_line(alpha: np.ndarray, beta: np.ndarray, share_1: float, even: np.ndarray,
+                   tolerance: float) -> tuple[np.ndarray, float]:
+    """The folded interface from P to Q dividing every transverse line at the fraction ``w`` from
+    its ``alpha`` end, ``w`` solved so that A's part has ``share_1`` of the area (Eq. 9)."""
+    if share_1 >= 1.0:
+        return beta.copy(), 1.0
+    if share_1 <= 0.0:
+        return alpha.copy(), 0.0
+    a_s, b_s = transverse_lines(alpha, beta, even, 1e-9)
+    d = b_s - a_s
+    if tolerance > 0.0 and a_s.shape[0] > 2:
+        keep = douglas_peucker_keep(a_s + min(max(share_1, 0.0), 1.0) * d, tolerance)
+        if keep.shape[0] < a_s.shape[0]:
+            a_s = a_s[keep]
+            d = d[keep]
+    # f(w) = signed area of alpha (P -> Q) closed by the interface a_s + w d back to P:
+    # 2 f = S_alpha - sum_j cross(I_j, I_j+1) with I = a_s + w d, a quadratic in w
+    s_alpha = line_signed_area_sum(alpha)
+    s_aa = line_signed_area_sum(a_s)
+    s_dd = line_signed_area_sum(d)
+    s_ad = 0.0
+    for j in range(a_s.shape[0] - 1):
+        s_ad += (a_s[j, 0] * d[j + 1, 1] - d[j + 1, 0] * a_s[j, 1]
+                 + d[j, 0] * a_s[j + 1, 1] - a_s[j + 1, 0] * d[j, 1])
+    c0, c1, c2 = 0.5 * (s_alpha - s_aa), -0.5 * s_ad, -0.5 * s_dd
+    # A's part is f(w) (signed), B's the rest of the whole region (alpha, then beta back): Eq. (9)
+    target = share_1 * ring_signed_area(np.concatenate((alpha, beta[-2:0:-1])))
+    w = share_1
+    if abs(c2) > 1e-12 * max(abs(c1), 1e-300):
+        disc = c1 * c1 - 4.0 * c2 * (c0 - target)
+        if disc >= 0.0:
+            root = math.sqrt(disc)
+            best, best_gap = -1.0, math.inf
+            for x in ((-c1 + root) / (2.0 * c2), (-c1 - root) / (2.0 * c2)):
+                if -1e-9 <= x <= 1.0 + 1e-9 and abs(x - share_1) < best_gap:
+                    best, best_gap = x, abs(x - share_1)
+            if best_gap < math.inf:
+                w = min(max(best, 0.0), 1.0)
+    elif abs(c1) > 0.0:
+        w = min(max((target - c0) / c1, 0.0), 1.0)
+    return a_s + w * d, w
+
+
+@jit
+def split_ring(ring: np.ndarray, outline_a: np.ndarray, outline_b: np.ndarray, share_1: float,
+               even: np.ndarray, relative_tolerance: float, min_tolerance: float):
+    """One overlap polygon divided between the vehicles: ``(interface, region_1, region_2,
+    area_1, area_2, centroid_1 x, y, centroid_2 x, y, thickness)``."""
+    alpha, beta = boundary_chains(ring, outline_a, outline_b)
+    length = max(chain_length(alpha), chain_length(beta))
+    thickness = abs(ring_signed_area(ring)) / length if length > 0.0 else 0.0
+    inter, _ = interface_line(alpha, beta, share_1, even, max(relative_tolerance * thickness, min_tolerance))
+    back = inter[-2:0:-1]
+    r1 = np.concatenate((alpha, back))
+    r2 = np.concatenate((beta, back))
+    c1x, c1y = ring_centroid(r1)
+    c2x, c2y = ring_centroid(r2)
+    return (inter, r1, r2, abs(ring_signed_area(r1)), abs(ring_signed_area(r2)),
+            c1x, c1y, c2x, c2y, thickness)
+
+
+@jit
+def _distinct_next(ring: np.ndarray) -> np.ndarray:
+    """``keep[i]``: vertex i differs from the one after it (cyclically)."""
+    n = ring.shape[0]
+    keep = np.empty(n, dtype=np.bool_)
+    for i in range(n):
+        k = i + 1 if i + 1 < n else 0
+        keep[i] = math.sqrt((ring[k, 0] - ring[i, 0]) ** 2 + (ring[k, 1] - ring[i, 1]) ** 2) > _DUPLICATE
+    return keep
+
+
+@jit
+def splice(outline: np.ndarray, start: np.ndarray, end: np.ndarray,
+           new_boundary: np.ndarray) -> tuple[np.ndarray, int]:
+    """``crush.splice_outline``: the kept boundary from ``start`` to ``end``, then
+    ``new_boundary`` (without its own ends) back; returns the ring and the kept vertex count."""
+    k = outline.shape[0]
+    e_s, t_s = locate_on_ring(start[0], start[1], outline)
+    e_e, t_e = locate_on_ring(end[0], end[1], outline)
+    if e_s == e_e and t_e > t_s:
+        n_mid = 0
+    else:
+        n_mid = (e_e - e_s) % k
+        if e_s == e_e:
+            n_mid = k
+    n_new = max(new_boundary.shape[0] - 2, 0)
+    n_start = n_mid + 2  # start, middle, end: the kept boundary before de-duplication
+    ring = np.empty((n_start + n_new, 2))
+    ring[0, 0], ring[0, 1] = start[0], start[1]
+    for r in range(n_mid):
+        s = (e_s + 1 + r) % k
+        ring[1 + r, 0], ring[1 + r, 1] = outline[s, 0], outline[s, 1]
+    ring[n_mid + 1, 0], ring[n_mid + 1, 1] = end[0], end[1]
+    for r in range(n_new):
+        ring[n_start + r, 0], ring[n_start + r, 1] = new_boundary[1 + r, 0], new_boundary[1 + r, 1]
+    keep = _distinct_next(ring)
+    n_keep = np.count_nonzero(keep)
+    if n_keep == ring.shape[0]:
+        return ring, n_start  # no repeated points (the usual case)
+    if np.count_nonzero(keep[:n_start - 1]) < n_start - 1:
+        # repeated points in the kept boundary: drop the later of each pair first, then as below
+        kept = np.empty((n_start, 2))
+        kept[0] = ring[0]
+        m = 1
+        for i in range(1, n_start):
+            if math.sqrt((ring[i, 0] - ring[i - 1, 0]) ** 2 + (ring[i, 1] - ring[i - 1, 1]) ** 2) > _DUPLICATE:
+                kept[m] = ring[i]
+                m += 1
+        ring = np.concatenate((kept[:m], ring[n_start:]))
+        n_start = m
+        keep = _distinct_next(ring)
+    return ring[keep], np.count_nonzero(keep[:n_start])
+
+
+@jit
+def simplify_kept(ring: np.ndarray, n_kept: int, tolerance: float) -> np.ndarray:
+    """``crush.simplify_kept``: Visvalingam-Whyatt thinning of ``ring[:n_kept]``, ends fixed."""
+    if n_kept <= 4 or tolerance <= 0.0:
+        return ring
+    limit = 2.0 * tolerance * tolerance  # twice the area: compare with |cross|
+    pts = ring[:n_kept].copy()
+    m = n_kept
+    changed = False
+    cross = np.empty(n_kept)
+    small = np.empty(n_kept, dtype=np.bool_)
+    out = np.empty((n_kept, 2))
+    for _ in range(8):
+        if m <= 4:
+            break
+        n_cross = m - 2
+        any_small = False
+        for i in range(n_cross):
+            x0, y0, x1, y1, x2, y2 = pts[i, 0], pts[i, 1], pts[i + 1, 0], pts[i + 1, 1], pts[i + 2, 0], pts[i + 2, 1]
+            cross[i] = abs((x1 - x0) * (y2 - y0) - (y1 - y0) * (x2 - x0))
+            small[i] = cross[i] < limit
+            any_small = any_small or small[i]
+        if not any_small:
+            break
+        # never two neighbours in one pass (their triangles share an edge); keep the smaller
+        last = n_cross - 1
+        out[0] = pts[0]
+        n_out = 1
+        for i in range(n_cross):
+            c = cross[i]
+            if small[i] and not (i > 0 and small[i - 1] and cross[i - 1] <= c) \
+                    and not (i < last and small[i + 1] and cross[i + 1] < c):
+                continue  # vertex i + 1 goes
+            out[n_out] = pts[i + 1]
+            n_out += 1
+        if n_out == m - 1:
+            break  # nothing went
+        out[n_out] = pts[m - 1]
+        n_out += 1
+        pts[:n_out] = out[:n_out]
+        m = n_out
+        changed = True
+    if not changed:
+        return ring
+    return np.concatenate((pts[:m], ring[n_kept:]))

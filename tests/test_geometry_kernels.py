@@ -1,0 +1,109 @@
+"""The compiled polygon kernels against shapely (GEOS) as the independent oracle."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+import shapely
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from recon import geometry_kernels as gk
+from recon.geometry import outline_polygon
+
+coord = st.floats(-10.0, 10.0, allow_nan=False, width=64)
+point = st.tuples(coord, coord)
+# rings on a grid of 1/64 m: exact in binary, so that the orientation tests are exact in both
+# the kernel and GEOS (which differ only in how they round near-collinear triples)
+grid = st.integers(-256, 256).map(lambda i: i / 64.0)
+rings = st.lists(st.tuples(grid, grid), min_size=3, max_size=12).map(lambda p: np.array(p, dtype=float))
+
+
+def star(n: int, seed: int) -> np.ndarray:
+    """A random star-shaped (simple) ring, counter-clockwise."""
+    rng = np.random.default_rng(seed)
+    angles = (np.arange(n) + rng.uniform(0.0, 0.9, n)) * (2.0 * math.pi / n)  # gaps below pi
+    radii = rng.uniform(0.5, 2.0, n)
+    return np.column_stack((radii * np.cos(angles), radii * np.sin(angles)))
+
+
+@settings(max_examples=300, deadline=None)
+@given(rings)
+def test_is_simple_ring_agrees_with_shapely_is_valid(ring):
+    poly = outline_polygon(ring)
+    if np.any(np.all(ring == np.roll(ring, -1, axis=0), axis=1)):
+        # repeated consecutive vertices: GEOS drops them and may call the shell valid; the
+        # kernel is stricter (such a ring goes to the shapely repair path instead)
+        assert not gk.is_simple_ring(ring)
+        return
+    if poly.area == 0.0:  # collinear vertices: shapely calls some of these valid shells of no area
+        return
+    assert gk.is_simple_ring(ring) == poly.is_valid
+
+
+@pytest.mark.parametrize("ring, simple", [
+    (np.array([[0, 0], [2, 0], [2, 2], [0, 2.0]]), True),
+    (np.array([[0, 0], [2, 2], [2, 0], [0, 2.0]]), False),  # bow-tie
+    (np.array([[0, 0], [2, 0], [1, 0], [1, 1.0]]), False),  # spike back along an edge
+    (np.array([[0, 0], [2, 0], [2, 2], [1, 0], [0, 2.0]]), False),  # a vertex touching an edge
+])
+def test_is_simple_ring_cases(ring, simple):
+    assert gk.is_simple_ring(ring) is simple
+    assert outline_polygon(ring).is_valid is simple
+
+
+def test_a_repeated_vertex_is_not_simple():
+    # stricter than GEOS, which drops the repeat and calls this triangle valid
+    assert not gk.is_simple_ring(np.array([[0, 0], [2, 0], [2, 0], [0, 2.0]]))
+
+
+@settings(max_examples=200, deadline=None)
+@given(st.integers(3, 30), st.integers(0, 10_000), point)
+def test_ring_distance_and_location_agree_with_shapely(n, seed, p):
+    ring = star(n, seed)
+    lr = shapely.linearrings(ring)
+    px, py = p
+    assert math.sqrt(gk.ring_distance2(px, py, ring)) == pytest.approx(shapely.distance(lr, shapely.Point(p)), abs=1e-12)
+    j, t = gk.locate_on_ring(px, py, ring)
+    assert 0 <= j < n and 0.0 <= t < 1.0
+    k = (j + 1) % n
+    located = ring[j] + t * (ring[k] - ring[j])
+    nearest = shapely.get_coordinates(shapely.line_interpolate_point(lr, shapely.line_locate_point(lr, shapely.Point(p))))[0]
+    assert np.allclose(located, nearest, atol=1e-9)
+
+
+def test_locate_at_a_vertex_is_the_start_of_the_next_edge():
+    square = np.array([[0, 0], [1, 0], [1, 1], [0, 1.0]])
+    assert gk.locate_on_ring(1.0, 0.0, square) == (1, 0.0)
+    assert gk.locate_on_ring(0.0, 0.0, square) == (0, 0.0)
+    assert gk.locate_on_ring(0.5, -0.2, square) == (0, 0.5)
+
+
+@settings(max_examples=200, deadline=None)
+@given(st.integers(3, 40), st.integers(0, 10_000), st.floats(1e-3, 0.5))
+def test_douglas_peucker_keeps_the_vertices_geos_keeps(n, seed, tol):
+    rng = np.random.default_rng(seed)
+    line = np.column_stack((np.linspace(0.0, 5.0, n), rng.normal(0.0, 0.3, n)))
+    keep = gk.douglas_peucker_keep(line, tol)
+    geos = shapely.get_coordinates(shapely.linestrings(line).simplify(tol, preserve_topology=False))
+    assert np.array_equal(line[keep], geos)
+
+
+@settings(max_examples=200, deadline=None)
+@given(st.integers(3, 30), st.integers(0, 10_000))
+def test_area_and_centroid_agree_with_shapely(n, seed):
+    ring = star(n, seed)
+    poly = outline_polygon(ring)
+    assert gk.ring_signed_area(ring) == pytest.approx(poly.area, rel=1e-12)
+    assert gk.ring_signed_area(ring[::-1].copy()) == pytest.approx(-poly.area, rel=1e-12)
+    assert gk.ring_centroid(ring) == pytest.approx((poly.centroid.x, poly.centroid.y), abs=1e-12)
+
+
+def test_degenerate_vertices_go_and_the_shape_stays():
+    # a square with a repeated corner, a mid-edge vertex and a zero-width spike
+    ring = np.array([[0, 0], [1, 0], [2, 0], [2, 0], [2, 2], [2, 3], [2, 2], [0, 2.0]])
+    clean = gk.drop_degenerate_vertices(ring, 1e-9)
+    assert sorted(map(tuple, clean.tolist())) == [(0.0, 0.0), (0.0, 2.0), (2.0, 0.0), (2.0, 2.0)]
+    assert gk.ring_signed_area(clean) == pytest.approx(4.0)
