@@ -15,7 +15,7 @@ import numpy as np
 import shapely
 from shapely.geometry import Polygon
 
-from recon.geometry_kernels import drop_degenerate_vertices
+from recon.geometry_kernels import drop_degenerate_vertices, rigid_transform
 
 __all__ = [
     "rotation",
@@ -55,9 +55,12 @@ def relative_transform(points_b: np.ndarray, pose_a: tuple, pose_b: tuple) -> np
     ``pose = ((x, y), angle)`` for each body.
     """
     (pa, ta), (pb, tb) = pose_a, pose_b
-    rot = rotation(tb - ta)
-    offset = rotation(-ta) @ (np.asarray(pb, dtype=float) - np.asarray(pa, dtype=float))
-    return np.asarray(points_b, dtype=float) @ rot.T + offset
+    (pax, pay), (pbx, pby) = np.asarray(pa, dtype=float).tolist(), np.asarray(pb, dtype=float).tolist()
+    dx, dy = pbx - pax, pby - pay
+    ca, sa = math.cos(ta), math.sin(ta)
+    dtheta = tb - ta
+    return rigid_transform(np.ascontiguousarray(points_b, dtype=np.float64), math.cos(dtheta), math.sin(dtheta),
+                           ca * dx + sa * dy, -sa * dx + ca * dy)
 
 
 def signed_area(ring: np.ndarray) -> float:

@@ -32,6 +32,9 @@ __all__ = [
     "is_simple_ring",
     "degenerate_vertex_mask",
     "drop_degenerate_vertices",
+    "rigid_transform",
+    "clean_ring",
+    "exact_sum",
 ]
 
 #: compile without Python's division-by-zero checks (numpy's semantics) and cache on disk
@@ -284,3 +287,73 @@ def drop_degenerate_vertices(ring: np.ndarray, eps: float) -> np.ndarray:
                 r += 1
         ring = out
     return ring
+
+
+@jit
+def rigid_transform(points: np.ndarray, cos_t: float, sin_t: float, tx: float, ty: float) -> np.ndarray:
+    """``points @ R.T + (tx, ty)`` with ``R`` the rotation by the angle whose cosine and sine are given."""
+    n = points.shape[0]
+    out = np.empty((n, 2))
+    for i in range(n):
+        x, y = points[i, 0], points[i, 1]
+        out[i, 0] = cos_t * x - sin_t * y + tx
+        out[i, 1] = sin_t * x + cos_t * y + ty
+    return out
+
+
+@jit
+def clean_ring(coords: np.ndarray, eps: float) -> np.ndarray:
+    """A ring as the crush functions want it from any ring of points (e.g. a shapely exterior):
+    unclosed, counter-clockwise, degenerate vertices dropped (:func:`drop_degenerate_vertices`)."""
+    n = coords.shape[0]
+    if n > 1 and coords[0, 0] == coords[n - 1, 0] and coords[0, 1] == coords[n - 1, 1]:
+        n -= 1
+    ring = np.empty((n, 2))
+    ccw = ring_signed_area(coords[:n]) >= 0.0
+    for i in range(n):
+        s = i if ccw else n - 1 - i
+        ring[i, 0], ring[i, 1] = coords[s, 0], coords[s, 1]
+    return drop_degenerate_vertices(ring, eps)
+
+
+@jit
+def exact_sum(values: np.ndarray) -> float:
+    """The sum of floats with one final rounding (Shewchuk's partials, as ``math.fsum``), so that
+    it does not depend on the order of the terms."""
+    partials = np.empty(values.shape[0] + 1)
+    n = 0
+    for x in values:
+        i = 0
+        for j in range(n):
+            y = partials[j]
+            if abs(x) < abs(y):
+                x, y = y, x
+            hi = x + y
+            lo = y - (hi - x)
+            if lo != 0.0:
+                partials[i] = lo
+                i += 1
+            x = hi
+        partials[i] = x
+        n = i + 1
+    # the partials are exact and non-overlapping: add them from the top, rounding half-way
+    # cases correctly (CPython's math.fsum)
+    if n == 0:
+        return 0.0
+    n -= 1
+    hi = partials[n]
+    lo = 0.0
+    while n > 0:
+        x = hi
+        n -= 1
+        y = partials[n]
+        hi = x + y
+        lo = y - (hi - x)
+        if lo != 0.0:
+            break
+    if n > 0 and ((lo < 0.0 and partials[n - 1] < 0.0) or (lo > 0.0 and partials[n - 1] > 0.0)):
+        y = lo * 2.0
+        x = hi + y
+        if y == x - hi:
+            hi = x
+    return hi

@@ -9,7 +9,7 @@ import numpy as np
 import pymunk
 import shapely
 
-from recon.engine.world import ActiveImpact, World
+from recon.engine.world import ActiveImpact, World, frame_dict
 from recon.errors import ReconError, SceneError
 from recon.impact import get_impact_model
 from recon.tires import get_tire_model
@@ -216,7 +216,7 @@ def _frames(frames: list) -> list:
     picks = sorted(set(np.linspace(0, len(frames) - 1, min(MAX_FRAMES, len(frames))).round().astype(int).tolist()))
     out = []
     for k in picks:
-        f = frames[k]
+        f = frame_dict(frames[k])
         outlines = {}
         for vid, outline in f["outlines"].items():
             x, y, heading = f["poses"][vid]

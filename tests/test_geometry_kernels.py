@@ -107,3 +107,24 @@ def test_degenerate_vertices_go_and_the_shape_stays():
     clean = gk.drop_degenerate_vertices(ring, 1e-9)
     assert sorted(map(tuple, clean.tolist())) == [(0.0, 0.0), (0.0, 2.0), (2.0, 0.0), (2.0, 2.0)]
     assert gk.ring_signed_area(clean) == pytest.approx(4.0)
+
+
+@settings(max_examples=300, deadline=None)
+@given(st.lists(st.floats(-1e6, 1e6, allow_nan=False), max_size=30))
+def test_exact_sum_is_math_fsum(values):
+    assert gk.exact_sum(np.array(values, dtype=float)) == math.fsum(values)
+
+
+@settings(max_examples=100, deadline=None)
+@given(st.integers(3, 20), st.integers(0, 10_000), st.floats(-math.pi, math.pi), point)
+def test_rigid_transform_is_the_rotation_matrix(n, seed, angle, shift):
+    ring = star(n, seed)
+    rot = np.array([[math.cos(angle), -math.sin(angle)], [math.sin(angle), math.cos(angle)]])
+    out = gk.rigid_transform(ring, math.cos(angle), math.sin(angle), *shift)
+    assert np.allclose(out, ring @ rot.T + np.array(shift), rtol=0.0, atol=1e-12)
+
+
+def test_clean_ring_opens_orients_and_cleans():
+    closed_cw = np.array([[0, 0], [0, 2], [1, 2], [2, 2], [2, 0], [0, 0.0]])  # clockwise, closed, a mid-edge vertex
+    ring = gk.clean_ring(closed_cw, 1e-9)
+    assert len(ring) == 4 and gk.ring_signed_area(ring) == pytest.approx(4.0)

@@ -2,10 +2,10 @@
 
 For dt = 5, 1 and 0.5 ms: the time per impact step through ``recon.simulate`` (pymunk engine)
 and through the pure functions alone (``recon.impact.reference.solve_impact``), best of
-``--repeat`` runs, and their ratio. Then the post-impact velocities at several interface
+``--repeat`` rounds (engine and pure in turn in each), and their ratio. Then the post-impact velocities at several interface
 resolutions, to show that the geometry is not coarsened until the answer moves.
 
-    python tools/bench_impact.py [--repeat 5]
+    python tools/bench_impact.py [--repeat 10]
 """
 
 from __future__ import annotations
@@ -34,18 +34,42 @@ def participants(scene: recon.Scene) -> list[Participant]:
     return out
 
 
-def best(fn, repeat: int) -> tuple[float, object]:
-    times, value = [], None
+def best_of_both(engine, pure, repeat: int) -> tuple[float, float]:
+    """Best times of ``engine(world)`` and ``pure()`` over ``repeat`` rounds, the two run in turn
+    in each round so that both see the same machine load. ``engine`` gets a world built before
+    its clock starts (building the pymunk space is set-up, not the impact solve)."""
+    t_engine = t_pure = math.inf
     for _ in range(repeat):
+        world = engine.build()
         t0 = time.perf_counter()
-        value = fn()
-        times.append(time.perf_counter() - t0)
-    return min(times), value
+        engine(world)
+        t1 = time.perf_counter()
+        pure()
+        t2 = time.perf_counter()
+        t_engine, t_pure = min(t_engine, t1 - t0), min(t_pure, t2 - t1)
+    return t_engine, t_pure
+
+
+class EngineRun:
+    """The impact's steps through ``World.step``: pymunk bodies, collision handler, impulses."""
+
+    def __init__(self, scene: recon.Scene, dt: float, steps: int) -> None:
+        self.scene, self.dt, self.steps = scene, dt, steps
+        self.tires = {v.id: get_tire_model(v.chassis.tire_model) for v in scene.vehicles if v.chassis is not None}
+
+    def build(self) -> World:
+        s = self.scene
+        return World(list(s.vehicles), IncrementalImpact(mu=s.impact.mu, interface_points=s.impact.interface_points),
+                     s.impact.max_duration, s.road, self.tires)
+
+    def __call__(self, world: World) -> None:
+        for _ in range(self.steps + 1):  # the impact's steps and the one that finds the separation
+            world.step(self.dt)
 
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__)
-    ap.add_argument("--repeat", type=int, default=5)
+    ap.add_argument("--repeat", type=int, default=10)
     args = ap.parse_args()
     scene = recon.load_scene(PAPER)
     print(f"paper scene, incremental model, best of {args.repeat}")
@@ -55,21 +79,16 @@ def main() -> None:
           f"{'engine/pure':>12} {'simulate [ms]':>14}")
     for dt in (5e-3, 1e-3, 5e-4):
         s = scene.with_impact(dt=dt)
-        t_simulate, result = best(lambda: recon.simulate(s, stop_after_impact=True), args.repeat)
+        recon.simulate(s, stop_after_impact=True)  # warm: compiled kernels loaded, caches filled
+        t_simulate = math.inf
+        for _ in range(args.repeat):
+            t0 = time.perf_counter()
+            result = recon.simulate(s, stop_after_impact=True)
+            t_simulate = min(t_simulate, time.perf_counter() - t0)
         steps = result.impacts[0].steps
-        tires = {v.id: get_tire_model(v.chassis.tire_model) for v in s.vehicles if v.chassis is not None}
-
-        def engine_run() -> World:
-            world = World(list(s.vehicles), IncrementalImpact(mu=s.impact.mu, interface_points=s.impact.interface_points),
-                          s.impact.max_duration, s.road, tires)
-            for _ in range(steps + 1):  # the impact's steps and the one that finds the separation
-                world.step(dt)
-            return world
-
-        t_engine, world = best(engine_run, args.repeat)
         model = IncrementalImpact(mu=s.impact.mu, interface_points=s.impact.interface_points)
         a, b = participants(s)
-        t_pure, _ = best(lambda: solve_impact(model, a, b, dt), args.repeat)
+        t_engine, t_pure = best_of_both(EngineRun(s, dt, steps), lambda: solve_impact(model, a, b, dt), args.repeat)
         per_engine, per_pure = t_engine / steps, t_pure / steps
         print(f"{dt * 1e3:8.1f} {steps:6d} {t_engine * 1e3:12.2f} {per_engine * 1e6:8.0f} "
               f"{t_pure * 1e3:10.2f} {per_pure * 1e6:8.0f} {t_engine / t_pure:12.3f} {t_simulate * 1e3:14.2f}")

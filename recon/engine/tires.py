@@ -3,7 +3,9 @@
 pymunk calls ``velocity_func(body, gravity, damping, dt)`` after it has advanced the positions;
 the drive asks :func:`recon.vehicle.wheel_forces` for the four wheel forces, applies each at its
 wheel (``apply_force_at_local_point``: body-axes force and point) and lets pymunk integrate.
-While an impact model owns the body, or the vehicle is at rest, no tire force acts.
+While an impact model owns the body, or the vehicle is at rest, no tire force acts; while the
+tires are off (``enabled = False``) the body goes back to pymunk's own velocity update in C,
+so that an impact step pays no Python callback.
 """
 
 from __future__ import annotations
@@ -29,9 +31,27 @@ class TireDrive:
         self.wheels = wheels
         self.clock = clock
         self.mu_at = mu_at
-        self.enabled = True  #: False while an impact model owns the body
+        self._enabled = True
+        self.body: pymunk.Body | None = None
         self.at_rest = False
         self.error: BaseException | None = None
+
+    def attach(self, body: pymunk.Body) -> None:
+        """Drive ``body``: install this drive as its ``velocity_func``."""
+        self.body = body
+        body.velocity_func = self if self._enabled else pymunk.Body.update_velocity
+
+    @property
+    def enabled(self) -> bool:
+        """False while an impact model owns the body: no tire forces, pymunk's C velocity update."""
+        return self._enabled
+
+    @enabled.setter
+    def enabled(self, value: bool) -> None:
+        value = bool(value)
+        if value != self._enabled and self.body is not None:
+            self.body.velocity_func = self if value else pymunk.Body.update_velocity
+        self._enabled = value
 
     def __call__(self, body: pymunk.Body, gravity: pymunk.Vec2d, damping: float, dt: float) -> None:
         """pymunk's velocity update with the wheel forces."""
@@ -39,7 +59,7 @@ class TireDrive:
             body.velocity = (0.0, 0.0)
             body.angular_velocity = 0.0
             return
-        if self.enabled:
+        if self._enabled:
             try:
                 forces = wheel_forces(self.wheels, body.angle, tuple(body.velocity), body.angular_velocity,
                                       tuple(body.position), self.clock.t, dt, self.mu_at)

@@ -33,7 +33,7 @@ from recon.scene.model import Obstacle, Road, VehicleSpec
 from recon.tires.base import TireModel
 from recon.vehicle import WheelSet
 
-__all__ = ["World", "ActiveImpact", "VEHICLE", "OBSTACLE"]
+__all__ = ["World", "ActiveImpact", "frame_dict", "VEHICLE", "OBSTACLE"]
 
 VEHICLE = 1  #: pymunk collision type of vehicle shapes
 OBSTACLE = 2  #: pymunk collision type of obstacle shapes (on the static body)
@@ -78,7 +78,7 @@ class ActiveImpact:
     tires_off: bool = True  #: the impact owns the bodies: no tire forces while it lasts
     separated_once: bool = False
     t_separation: float = math.nan  #: [s] the first separation (after_impact applies then)
-    frames: list = field(default_factory=list)  #: per impact step: poses, outlines, interface, point
+    frames: list = field(default_factory=list)  #: per impact step, raw: see frame_dict
     quiet_since: tuple | None = None  #: (t, velocities, energy) when compression ended with the bodies still touching
 
 
@@ -91,6 +91,17 @@ def _on_touch(arbiter: pymunk.Arbiter, space: pymunk.Space, data: dict) -> None:
         data["touching"].add((i, j) if i < j else (j, i))
     except Exception as exc:  # pymunk swallows callback exceptions: keep it for after step()
         data["error"] = exc
+
+
+def frame_dict(frame: tuple) -> dict:
+    """One impact step's picture from :meth:`World._frame`'s raw record: ``{t, point, plane_deg,
+    interfaces, poses: {id: [x, y, heading_deg]}, outlines: {id: body-axes outline}}``."""
+    t, point, plane_angle, interfaces, poses = frame
+    return {"t": t, "point": None if point is None else [float(v) for v in point],
+            "plane_deg": None if plane_angle is None else math.degrees(plane_angle),
+            "interfaces": interfaces,
+            "poses": {vid: [x, y, math.degrees(angle)] for vid, x, y, angle, _ in poses},
+            "outlines": {vid: outline for vid, _, _, _, outline in poses}}
 
 
 class World:
@@ -158,7 +169,7 @@ class World:
                     tire = (tire_models or {}).get(spec.id)
                     wheels = WheelSet.build(spec.chassis, spec.mass, spec.yaw_inertia, self.road.gravity, tire)
                     drive = TireDrive(wheels, self.clock, friction)
-                    body.velocity_func = drive
+                    drive.attach(body)
                 self.space.add(body, shape)
             self.bodies.append(body)
             self.outlines.append(outline)
@@ -199,7 +210,7 @@ class World:
         body = self.bodies[index]
         return Participant(
             id=spec.id, mass=body.mass, yaw_inertia=body.moment, stiffness=spec.stiffness,
-            position=np.array(body.position), angle=body.angle, velocity=np.array(body.velocity),
+            position=np.array(tuple(body.position)), angle=body.angle, velocity=np.array(tuple(body.velocity)),
             yaw_rate=body.angular_velocity, outline=self.outlines[index],
         )
 
@@ -420,8 +431,9 @@ class World:
         impact point (obstacles do not move); wake bodies at rest. Returns J."""
         i, j = pair
         impulse = np.asarray(result.impulse, dtype=float)
-        if float(impulse @ impulse) > 0.0:
-            point = tuple(result.point)
+        jx, jy = impulse.tolist()
+        if jx * jx + jy * jy > 0.0:
+            point = tuple(np.asarray(result.point, dtype=float).tolist())
             tau = result.rewind
             moving = [k for k in pair if not self.obstacle[k]]
             for k in moving if tau > 0.0 else ():  # back to the instant the impulse acts
@@ -429,9 +441,9 @@ class World:
                 body.position = body.position - body.velocity * tau
                 body.angle = body.angle - body.angular_velocity * tau
             if not self.obstacle[j]:
-                self.bodies[j].apply_impulse_at_world_point(tuple(impulse), point)
+                self.bodies[j].apply_impulse_at_world_point((jx, jy), point)
             if not self.obstacle[i]:
-                self.bodies[i].apply_impulse_at_world_point(tuple(-impulse), point)
+                self.bodies[i].apply_impulse_at_world_point((-jx, -jy), point)
             for k in moving if tau > 0.0 else ():  # and forward again with the new velocities
                 body = self.bodies[k]
                 body.position = body.position + body.velocity * tau
@@ -460,21 +472,18 @@ class World:
                 if not self.obstacle[k]:
                     self.outline_history[k].append((self.t, outline))
 
-    def _frame(self, pair: tuple[int, int], result: Any) -> dict:
-        """What a picture of this impact step needs (poses, outlines, interface, point)."""
-        frame = {"t": self.t, "point": None if result.point is None else [float(v) for v in result.point],
-                 "plane_deg": None if result.plane_angle is None else math.degrees(result.plane_angle),
-                 "interfaces": result.interfaces,
-                 "poses": {}, "outlines": {}}
+    def _frame(self, pair: tuple[int, int], result: Any) -> tuple:
+        """What a picture of this impact step needs, kept raw (see :func:`frame_dict`): every step
+        is kept, only a few are ever drawn."""
+        poses = []
         for k in pair:
-            spec = self.entities[k]
             if self.obstacle[k]:
-                frame["poses"][spec.id] = [0.0, 0.0, 0.0]
+                poses.append((self.entities[k].id, 0.0, 0.0, 0.0, self.outlines[k]))
             else:
                 b = self.bodies[k]
-                frame["poses"][spec.id] = [b.position.x, b.position.y, math.degrees(b.angle)]
-            frame["outlines"][spec.id] = self.outlines[k]
-        return frame
+                x, y = b.position
+                poses.append((self.entities[k].id, x, y, b.angle, self.outlines[k]))
+        return self.t, result.point, result.plane_angle, result.interfaces, poses
 
     def _end(self, pair: tuple[int, int], impact: ActiveImpact, ended_by: str, latch: bool) -> None:
         """The pair separated (or the guard fired): free the bodies, apply damage on the first end.

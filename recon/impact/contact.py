@@ -6,20 +6,16 @@ import numpy as np
 import shapely
 from shapely.errors import GEOSException
 
-from recon.geometry import (
-    as_outline,
-    outline_polygon,
-    polygonal_parts,
-    relative_transform,
-    remove_degenerate_vertices,
-    rotation,
-)
+from recon.geometry import outline_polygon, polygonal_parts, relative_transform, rotation
+from recon.geometry_kernels import clean_ring
 from recon.impact.base import Participant
 
 __all__ = ["MIN_OVERLAP_AREA", "overlap_rings", "overlap_geometry", "a_to_world", "a_to_b"]
 
 #: [m^2] overlaps smaller than this are rounding, not crush (1 mm x 0.1 mm)
 MIN_OVERLAP_AREA = 1e-7
+#: overlap-ring vertices whose edges are parallel to within this sine go (spurs, straight runs)
+DEGENERATE_SINE = 1e-9
 
 
 def overlap_rings(a: Participant, b: Participant) -> tuple[np.ndarray, list[np.ndarray]]:
@@ -51,7 +47,7 @@ def overlap_geometry(a: Participant, b: Participant, polygon_a: shapely.Polygon 
     parts = polygonal_parts(inter, MIN_OVERLAP_AREA)
     if len(parts) > 1:
         parts.sort(key=lambda p: (-p.area, p.centroid.x, p.centroid.y))
-    rings = [remove_degenerate_vertices(as_outline(shapely.get_coordinates(p.exterior))) for p in parts]
+    rings = [clean_ring(shapely.get_coordinates(p.exterior), DEGENERATE_SINE) for p in parts]
     return b_in_a, [r for r in rings if len(r) >= 3], pa, pb
 
 

@@ -175,23 +175,7 @@ def impact_plane_angle(interfaces: list[np.ndarray]) -> float:
     segment directed from P to Q. Angles are unwrapped about the longest segment first so that
     the mean never straddles the +-pi cut.
     """
-    if len(interfaces) == 1:
-        line = interfaces[0]
-        segs = line[1:] - line[:-1]
-    else:
-        segs = np.concatenate([i[1:] - i[:-1] for i in interfaces])
-    # a handful of segments: plain floats, the same arithmetic as the numpy expressions
-    lengths = [math.sqrt(x * x + y * y) for x, y in segs.tolist()]  # np.linalg.norm(segs, axis=1)
-    keep = [i for i, length in enumerate(lengths) if length > 0.0]
-    if len(keep) < len(lengths):
-        if not keep:
-            return 0.0
-        segs, lengths = segs[keep], [lengths[i] for i in keep]
-    angles = np.arctan2(segs[:, 1], segs[:, 0]).tolist()
-    ref = angles[lengths.index(max(lengths))]  # np.argmax: the first longest
-    two_pi = 2.0 * math.pi
-    unwrapped = [ref + (a - ref + math.pi) % two_pi - math.pi for a in angles]
-    return math.fsum([length * u for length, u in zip(lengths, unwrapped)]) / math.fsum(lengths)
+    return float(kernels.impact_plane_angle(*_stacked(interfaces)))
 
 
 def impact_point(interfaces: list[np.ndarray], centroid_1: np.ndarray, centroid_2: np.ndarray) -> np.ndarray:
@@ -202,35 +186,16 @@ def impact_point(interfaces: list[np.ndarray], centroid_1: np.ndarray, centroid_
     midpoint of the centroids is taken; if it misses (degenerate slivers), the interface point
     nearest that midpoint.
     """
-    mid = 0.5 * (centroid_1 + centroid_2)
-    d = centroid_2 - centroid_1
-    hits = []  # every crossing (x, y): the interfaces have a handful of segments, plain floats
-    if float(d @ d) > 0.0:
-        (c1x, c1y), (d0, d1) = centroid_1.tolist(), d.tolist()
-        for line in interfaces:
-            pts = line.tolist()
-            for (px, py), (qx, qy) in zip(pts, pts[1:]):
-                # solve p + s e = c1 + u d for s in [0, 1]
-                ex, ey = qx - px, qy - py
-                den = ex * d1 - ey * d0
-                if abs(den) > 1e-300:
-                    s = ((c1x - px) * d1 - (c1y - py) * d0) / den
-                    if 0.0 <= s <= 1.0:
-                        hits.append((px + s * ex, py + s * ey))
-    if len(hits) == 1:  # the usual case: no distances to compare
-        (bx, by), (mx, my) = hits[0], mid.tolist()
-        if math.isfinite(bx) and math.isfinite(by) and abs(bx - mx) < 1e150 and abs(by - my) < 1e150:
-            return np.array([bx, by])  # its distance to mid would be finite: it is the one
-    best, best_dist = None, math.inf
-    for x in hits:
-        x = np.array(x)
-        dist = float(np.linalg.norm(x - mid))
-        if dist < best_dist:
-            best, best_dist = x, dist
-    if best is None:
-        pts = np.vstack(interfaces)
-        best = pts[int(np.argmin(np.linalg.norm(pts - mid, axis=1)))]
-    return np.asarray(best, dtype=float)
+    (c1x, c1y), (c2x, c2y) = np.asarray(centroid_1, dtype=float).tolist(), np.asarray(centroid_2, dtype=float).tolist()
+    return np.array(kernels.impact_point(*_stacked(interfaces), c1x, c1y, c2x, c2y))
+
+
+def _stacked(lines: list[np.ndarray]) -> tuple[np.ndarray, np.ndarray]:
+    """Polylines as the kernels take several: all points in one array, and where each starts."""
+    if len(lines) == 1:
+        line = _ring(lines[0])
+        return line, np.array([0, len(line)])
+    return _ring(np.concatenate(lines)), np.concatenate(([0], np.cumsum([len(line) for line in lines])))
 
 
 def sliding_velocity(
@@ -262,10 +227,10 @@ def effective_compliance(
     """
     inv_m = _inv(mass_1) + _inv(mass_2)
     (r1x, r1y), (r2x, r2y) = np.asarray(r_1, dtype=float).tolist(), np.asarray(r_2, dtype=float).tolist()
-    p1 = np.array([-r1y, r1x])
-    p2 = np.array([-r2y, r2x])
-    p1t, p1n = float(p1 @ t), float(p1 @ n)
-    p2t, p2n = float(p2 @ t), float(p2 @ n)
+    (tx, ty), (nx, ny) = np.asarray(t, dtype=float).tolist(), np.asarray(n, dtype=float).tolist()
+    # r_i perp = (-r_i,y, r_i,x), projected on t and n
+    p1t, p1n = -r1y * tx + r1x * ty, -r1y * nx + r1x * ny
+    p2t, p2n = -r2y * tx + r2x * ty, -r2y * nx + r2x * ny
     i1, i2 = _inv(inertia_1), _inv(inertia_2)
     w_tt = inv_m + i1 * p1t * p1t + i2 * p2t * p2t
     w_tn = i1 * p1t * p1n + i2 * p2t * p2n

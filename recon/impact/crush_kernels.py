@@ -14,6 +14,7 @@ import numpy as np
 
 from recon.geometry_kernels import (
     douglas_peucker_keep,
+    exact_sum,
     jit,
     line_signed_area_sum,
     locate_on_ring,
@@ -401,3 +402,74 @@ def simplify_kept(ring: np.ndarray, n_kept: int, tolerance: float) -> np.ndarray
     if not changed:
         return ring
     return np.concatenate((pts[:m], ring[n_kept:]))
+
+
+@jit
+def impact_plane_angle(points: np.ndarray, starts: np.ndarray) -> float:
+    """Eq. (11): the length-weighted mean direction of the interface segments [rad].
+
+    ``points[starts[i]:starts[i + 1]]`` is interface ``i``; its segments are directed from P to Q.
+    The directions are unwrapped about the (first) longest segment's before the mean, and the
+    sums are exact (:func:`recon.geometry_kernels.exact_sum`), independent of the order.
+    """
+    n_seg = 0
+    for i in range(starts.shape[0] - 1):
+        n_seg += max(starts[i + 1] - starts[i] - 1, 0)
+    lengths = np.empty(n_seg)
+    angles = np.empty(n_seg)
+    m = 0
+    ref, longest = 0.0, -1.0
+    for i in range(starts.shape[0] - 1):
+        for j in range(starts[i], starts[i + 1] - 1):
+            dx = points[j + 1, 0] - points[j, 0]
+            dy = points[j + 1, 1] - points[j, 1]
+            length = math.sqrt(dx * dx + dy * dy)
+            if length > 0.0:
+                lengths[m] = length
+                angles[m] = math.atan2(dy, dx)
+                if length > longest:
+                    ref, longest = angles[m], length
+                m += 1
+    if m == 0:
+        return 0.0
+    weighted = np.empty(m)
+    two_pi = 2.0 * math.pi
+    for k in range(m):
+        weighted[k] = lengths[k] * (ref + (angles[k] - ref + math.pi) % two_pi - math.pi)
+    return exact_sum(weighted) / exact_sum(lengths[:m])
+
+
+@jit
+def impact_point(points: np.ndarray, starts: np.ndarray, c1x: float, c1y: float,
+                 c2x: float, c2y: float) -> tuple[float, float]:
+    """Section 2.4: where the line through the crushed parts' centroids crosses the interface.
+
+    Of several crossings the one nearest the centroids' midpoint; with none (degenerate
+    slivers), the interface vertex nearest that midpoint.
+    """
+    mx, my = 0.5 * (c1x + c2x), 0.5 * (c1y + c2y)
+    d0, d1 = c2x - c1x, c2y - c1y
+    best_x, best_y, best = 0.0, 0.0, math.inf
+    found = False
+    if d0 * d0 + d1 * d1 > 0.0:
+        for i in range(starts.shape[0] - 1):
+            for j in range(starts[i], starts[i + 1] - 1):
+                px, py = points[j, 0], points[j, 1]
+                ex, ey = points[j + 1, 0] - px, points[j + 1, 1] - py
+                den = ex * d1 - ey * d0
+                if abs(den) > 1e-300:
+                    s = ((c1x - px) * d1 - (c1y - py) * d0) / den
+                    if 0.0 <= s <= 1.0:
+                        hx, hy = px + s * ex, py + s * ey
+                        dist = math.sqrt((hx - mx) ** 2 + (hy - my) ** 2)
+                        if math.isfinite(dist) and (not found or dist < best):
+                            best_x, best_y, best, found = hx, hy, dist, True
+    if found:
+        return best_x, best_y
+    best = math.inf
+    best_x, best_y = points[0, 0], points[0, 1]
+    for j in range(points.shape[0]):
+        dist = math.sqrt((points[j, 0] - mx) ** 2 + (points[j, 1] - my) ** 2)
+        if dist < best:
+            best_x, best_y, best = points[j, 0], points[j, 1], dist
+    return best_x, best_y
