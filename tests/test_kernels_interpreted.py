@@ -1,0 +1,36 @@
+"""The compiled kernels are plain Python that numba compiles: interpreted, they give the same impact."""
+
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+import recon
+
+PAPER = Path(__file__).resolve().parents[1] / "scenes" / "paper_table1.toml"
+
+SCRIPT = """
+import json, sys
+import recon
+scene = recon.load_scene(sys.argv[1]).with_impact(dt=5e-3)
+impact = recon.simulate(scene, stop_after_impact=True).impacts[0]
+print(json.dumps({"steps": impact.steps, "post": impact.post, "crushed_area": impact.crushed_area}))
+"""
+
+
+def test_interpreted_kernels_give_the_compiled_impact():
+    env = dict(os.environ, NUMBA_DISABLE_JIT="1")
+    out = subprocess.run([sys.executable, "-c", SCRIPT, str(PAPER)], env=env, capture_output=True, text=True,
+                         timeout=300, check=True)
+    interpreted = json.loads(out.stdout)
+    impact = recon.simulate(recon.load_scene(PAPER).with_impact(dt=5e-3), stop_after_impact=True).impacts[0]
+    assert interpreted["steps"] == impact.steps
+    for vid, post in impact.post.items():
+        for key, value in post.items():
+            assert interpreted["post"][vid][key] == pytest.approx(value, rel=1e-9, abs=1e-12)
+        assert interpreted["crushed_area"][vid] == pytest.approx(impact.crushed_area[vid], rel=1e-9)
