@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import os
 import sys
+import threading
 from collections.abc import Callable, Sequence
 from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 from concurrent.futures.process import BrokenProcessPool
@@ -90,13 +91,22 @@ def run_all(fn: Callable[[Any], Any], tasks: Sequence[Any], *, workers: int | No
     return results
 
 
+def _start_method() -> str:
+    """How worker processes start: ``fork`` on Linux when this process runs a single thread, so
+    that a worker begins with the modules (and compiled kernels) already loaded, about 0.5 s
+    sooner than a fresh interpreter; ``spawn`` elsewhere (forking a threaded process is unsafe)."""
+    if sys.platform == "linux" and threading.active_count() == 1:
+        return "fork"
+    return "spawn"
+
+
 def _run_pool(fn: Callable, tasks: list, n: int, results: list, bar: _Progress) -> None:
     pending = list(range(len(tasks)))
     for attempt in range(2):
         if not pending:
             return
         lost: list[int] = []
-        with ProcessPoolExecutor(max_workers=n, mp_context=get_context("spawn")) as pool:
+        with ProcessPoolExecutor(max_workers=n, mp_context=get_context(_start_method())) as pool:
             futures = {pool.submit(_safe, fn, tasks[k]): k for k in pending}
             try:
                 remaining = set(futures)

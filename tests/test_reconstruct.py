@@ -93,6 +93,24 @@ def test_a_worker_that_dies_is_retried_then_reported():
     assert all(isinstance(r, Failed) and "died" in r.reason for r in results)
 
 
+def test_workers_fork_only_from_a_single_threaded_process_on_linux():
+    import sys
+    import threading
+
+    from recon.executors import _start_method
+
+    assert _start_method() == ("fork" if sys.platform == "linux" else "spawn")
+    stop = threading.Event()
+    other = threading.Thread(target=stop.wait)
+    other.start()
+    try:
+        assert _start_method() == "spawn"  # forking a threaded process can deadlock the child
+        assert run_all(math.sqrt, [4.0, 9.0], workers=2, progress=False) == [2.0, 3.0]
+    finally:
+        stop.set()
+        other.join()
+
+
 def test_a_failing_sample_is_a_row_not_a_crash():
     results = run_all(math.sqrt, [4.0, -1.0], workers=1, progress=False)
     assert results[0] == 2.0 and isinstance(results[1], Failed) and "ValueError" in results[1].reason

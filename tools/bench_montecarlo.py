@@ -39,6 +39,7 @@ def main() -> None:
     with tempfile.TemporaryDirectory() as tmp:
         problem = Problem.from_file(problem_file(Path(tmp)))
         rates = {}
+        montecarlo(problem, 2, seed=1, progress=False, workers=1)  # warm: compiled kernels loaded
         for label, kw in (("1 worker", {"workers": 1}), ("2 workers", {"workers": 2})):
             t0 = time.perf_counter()
             montecarlo(problem, args.samples, seed=1, progress=False, **kw)
