@@ -41,6 +41,65 @@ __all__ = [
 jit = numba.njit(cache=True, nogil=True, error_model="numpy")
 
 
+# Array plumbing as explicit loops: numpy's concatenate, fancy indexing and negative-step slices
+# cost seconds of compile time each in numba and nothing here.
+
+@jit
+def count_true(mask: np.ndarray) -> int:
+    """Number of True entries."""
+    n = 0
+    for m in mask:
+        if m:
+            n += 1
+    return n
+
+
+@jit
+def rows_where(points: np.ndarray, mask: np.ndarray) -> np.ndarray:
+    """``points[mask]`` for an ``(n, 2)`` array."""
+    out = np.empty((count_true(mask), 2))
+    r = 0
+    for i in range(points.shape[0]):
+        if mask[i]:
+            out[r, 0], out[r, 1] = points[i, 0], points[i, 1]
+            r += 1
+    return out
+
+
+@jit
+def rows_at(points: np.ndarray, index: np.ndarray) -> np.ndarray:
+    """``points[index]`` for an ``(n, 2)`` array and an integer index array."""
+    out = np.empty((index.shape[0], 2))
+    for r in range(index.shape[0]):
+        out[r, 0], out[r, 1] = points[index[r], 0], points[index[r], 1]
+    return out
+
+
+@jit
+def stacked(first: np.ndarray, second: np.ndarray, n_first: int, n_second: int) -> np.ndarray:
+    """``first[:n_first]`` followed by ``second[:n_second]`` (``np.concatenate`` of two ``(n, 2)`` arrays)."""
+    out = np.empty((n_first + n_second, 2))
+    for r in range(n_first):
+        out[r, 0], out[r, 1] = first[r, 0], first[r, 1]
+    for r in range(n_second):
+        out[n_first + r, 0], out[n_first + r, 1] = second[r, 0], second[r, 1]
+    return out
+
+
+@jit
+def chain_and_back(chain: np.ndarray, line: np.ndarray) -> np.ndarray:
+    """The ring of a chain (P to Q) closed by another line from P to Q walked back, its ends left
+    out: ``np.concatenate((chain, line[-2:0:-1]))``."""
+    n, m = chain.shape[0], line.shape[0]
+    inner = max(m - 2, 0)
+    out = np.empty((n + inner, 2))
+    for r in range(n):
+        out[r, 0], out[r, 1] = chain[r, 0], chain[r, 1]
+    for r in range(inner):
+        out[n + r, 0], out[n + r, 1] = line[m - 2 - r, 0], line[m - 2 - r, 1]
+    return out
+
+
 @jit
 def point_segment_distance2(px: float, py: float, ax: float, ay: float, bx: float, by: float) -> float:
     """Squared distance from ``(px, py)`` to the segment ``(ax, ay) -> (bx, by)``."""
@@ -175,7 +234,13 @@ def douglas_peucker_keep(line: np.ndarray, tolerance: float) -> np.ndarray:
                 stack[top, 0], stack[top, 1] = far, j
                 stack[top + 1, 0], stack[top + 1, 1] = i, far
                 top += 2
-    return np.nonzero(keep)[0]
+    index = np.empty(count_true(keep), dtype=np.int64)
+    r = 0
+    for i in range(n):
+        if keep[i]:
+            index[r] = i
+            r += 1
+    return index
 
 
 @jit
@@ -267,10 +332,7 @@ def drop_degenerate_vertices(ring: np.ndarray, eps: float) -> np.ndarray:
     while ring.shape[0] > 3:
         bad = degenerate_vertex_mask(ring, eps)
         n = ring.shape[0]
-        count = 0
-        for i in range(n):
-            if bad[i]:
-                count += 1
+        count = count_true(bad)
         if count == 0:
             break
         drop = np.zeros(n, dtype=np.bool_)
@@ -279,13 +341,7 @@ def drop_degenerate_vertices(ring: np.ndarray, eps: float) -> np.ndarray:
         else:
             for i in range(n):
                 drop[i] = bad[i] and not bad[i - 1 if i > 0 else n - 1]
-        out = np.empty((n - np.count_nonzero(drop), 2))
-        r = 0
-        for i in range(n):
-            if not drop[i]:
-                out[r, 0], out[r, 1] = ring[i, 0], ring[i, 1]
-                r += 1
-        ring = out
+        ring = rows_where(ring, ~drop)
     return ring
 
 

@@ -34,3 +34,10 @@ def test_interpreted_kernels_give_the_compiled_impact():
         for key, value in post.items():
             assert interpreted["post"][vid][key] == pytest.approx(value, rel=1e-9, abs=1e-12)
         assert interpreted["crushed_area"][vid] == pytest.approx(impact.crushed_area[vid], rel=1e-9)
+
+
+def test_the_kernels_an_impact_uses_are_cached_after_an_impact():
+    from recon.compiled import uncached_kernels
+
+    recon.simulate(recon.load_scene(PAPER).with_impact(dt=5e-3), stop_after_impact=True)
+    assert uncached_kernels() == []

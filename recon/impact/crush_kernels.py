@@ -13,6 +13,8 @@ import math
 import numpy as np
 
 from recon.geometry_kernels import (
+    chain_and_back,
+    count_true,
     douglas_peucker_keep,
     exact_sum,
     jit,
@@ -21,6 +23,9 @@ from recon.geometry_kernels import (
     ring_centroid,
     ring_distance2,
     ring_signed_area,
+    rows_at,
+    rows_where,
+    stacked,
 )
 
 _DUPLICATE = 1e-12  #: [m] points closer than this are one point
@@ -99,7 +104,11 @@ def boundary_chains(ring: np.ndarray, outline_a: np.ndarray, outline_b: np.ndarr
     """``alpha`` (on A) and ``beta`` (on B), both from P to Q."""
     i_p, i_q = chain_ends(ring, outline_a, outline_b)
     alpha = ring_slice(ring, i_p, i_q)
-    beta = ring_slice(ring, i_q, i_p)[::-1].copy()
+    beta = ring_slice(ring, i_q, i_p)
+    n = beta.shape[0]
+    for r in range(n // 2):  # reversed in place: Q to P becomes P to Q
+        for c in range(2):
+            beta[r, c], beta[n - 1 - r, c] = beta[n - 1 - r, c], beta[r, c]
     return alpha, beta
 
 
@@ -255,8 +264,8 @@ def interface_line(alpha: np.ndarray, beta: np.ndarray, share_1: float, even: np
     if tolerance > 0.0 and a_s.shape[0] > 2:
         keep = douglas_peucker_keep(a_s + min(max(share_1, 0.0), 1.0) * d, tolerance)
         if keep.shape[0] < a_s.shape[0]:
-            a_s = a_s[keep]
-            d = d[keep]
+            a_s = rows_at(a_s, keep)
+            d = rows_at(d, keep)
     # f(w) = signed area of alpha (P -> Q) closed by the interface a_s + w d back to P:
     # 2 f = S_alpha - sum_j cross(I_j, I_j+1) with I = a_s + w d, a quadratic in w
     s_alpha = line_signed_area_sum(alpha)
@@ -268,7 +277,7 @@ def interface_line(alpha: np.ndarray, beta: np.ndarray, share_1: float, even: np
                  + d[j, 0] * a_s[j + 1, 1] - a_s[j + 1, 0] * d[j, 1])
     c0, c1, c2 = 0.5 * (s_alpha - s_aa), -0.5 * s_ad, -0.5 * s_dd
     # A's part is f(w) (signed), B's the rest of the whole region (alpha, then beta back): Eq. (9)
-    target = share_1 * ring_signed_area(np.concatenate((alpha, beta[-2:0:-1])))
+    target = share_1 * ring_signed_area(chain_and_back(alpha, beta))
     w = share_1
     if abs(c2) > 1e-12 * max(abs(c1), 1e-300):
         disc = c1 * c1 - 4.0 * c2 * (c0 - target)
@@ -294,9 +303,8 @@ def split_ring(ring: np.ndarray, outline_a: np.ndarray, outline_b: np.ndarray, s
     length = max(chain_length(alpha), chain_length(beta))
     thickness = abs(ring_signed_area(ring)) / length if length > 0.0 else 0.0
     inter, _ = interface_line(alpha, beta, share_1, even, max(relative_tolerance * thickness, min_tolerance))
-    back = inter[-2:0:-1]
-    r1 = np.concatenate((alpha, back))
-    r2 = np.concatenate((beta, back))
+    r1 = chain_and_back(alpha, inter)
+    r2 = chain_and_back(beta, inter)
     c1x, c1y = ring_centroid(r1)
     c2x, c2y = ring_centroid(r2)
     return (inter, r1, r2, abs(ring_signed_area(r1)), abs(ring_signed_area(r2)),
@@ -339,10 +347,9 @@ def splice(outline: np.ndarray, start: np.ndarray, end: np.ndarray,
     for r in range(n_new):
         ring[n_start + r, 0], ring[n_start + r, 1] = new_boundary[1 + r, 0], new_boundary[1 + r, 1]
     keep = _distinct_next(ring)
-    n_keep = np.count_nonzero(keep)
-    if n_keep == ring.shape[0]:
+    if count_true(keep) == ring.shape[0]:
         return ring, n_start  # no repeated points (the usual case)
-    if np.count_nonzero(keep[:n_start - 1]) < n_start - 1:
+    if count_true(keep[:n_start - 1]) < n_start - 1:
         # repeated points in the kept boundary: drop the later of each pair first, then as below
         kept = np.empty((n_start, 2))
         kept[0] = ring[0]
@@ -351,10 +358,10 @@ def splice(outline: np.ndarray, start: np.ndarray, end: np.ndarray,
             if math.sqrt((ring[i, 0] - ring[i - 1, 0]) ** 2 + (ring[i, 1] - ring[i - 1, 1]) ** 2) > _DUPLICATE:
                 kept[m] = ring[i]
                 m += 1
-        ring = np.concatenate((kept[:m], ring[n_start:]))
+        ring = stacked(kept, ring[n_start:], m, ring.shape[0] - n_start)
         n_start = m
         keep = _distinct_next(ring)
-    return ring[keep], np.count_nonzero(keep[:n_start])
+    return rows_where(ring, keep), count_true(keep[:n_start])
 
 
 @jit
@@ -396,12 +403,13 @@ def simplify_kept(ring: np.ndarray, n_kept: int, tolerance: float) -> np.ndarray
             break  # nothing went
         out[n_out] = pts[m - 1]
         n_out += 1
-        pts[:n_out] = out[:n_out]
+        for r in range(n_out):
+            pts[r, 0], pts[r, 1] = out[r, 0], out[r, 1]
         m = n_out
         changed = True
     if not changed:
         return ring
-    return np.concatenate((pts[:m], ring[n_kept:]))
+    return stacked(pts, ring[n_kept:], m, ring.shape[0] - n_kept)
 
 
 @jit
