@@ -94,14 +94,17 @@ def test_a_worker_that_dies_is_retried_then_reported():
 
 
 def test_workers_fork_only_from_a_single_threaded_process_on_linux():
+    import subprocess
     import sys
     import threading
 
     from recon.executors import _start_method
 
-    assert _start_method() == ("fork" if sys.platform == "linux" else "spawn")
+    fresh = subprocess.run([sys.executable, "-c", "from recon.executors import _start_method; print(_start_method())"],
+                           capture_output=True, text=True, check=True).stdout.strip()
+    assert fresh == ("fork" if sys.platform == "linux" else "spawn")
     stop = threading.Event()
-    other = threading.Thread(target=stop.wait)
+    other = threading.Thread(target=stop.wait)  # (Dask, for one, leaves a thread behind)
     other.start()
     try:
         assert _start_method() == "spawn"  # forking a threaded process can deadlock the child
