@@ -111,7 +111,7 @@ def run_fit(args: argparse.Namespace) -> int:
               + f"\nobjective (sum of squared scaled residuals) {trial.objective:.6g}; "
               + ("every piece of evidence met" if trial.consistent else "NOT every piece of evidence met"))
     out = Path(args.out)
-    report = {"scene": {"path": args.scene, "sha256": problem.sha256}, "seed": args.seed, "best": result.best,
+    report = {"scene": {"path": args.scene, "sha256": problem.sha256, "inputs": problem.inputs}, "seed": args.seed, "best": result.best,
               "objective": trial.objective, "consistent": trial.consistent, "residuals": trial.residuals,
               "evaluations": result.evaluations, "history": result.history, "interrupted": result.interrupted,
               "unknowns": [{"name": u.name, "prior": u.prior, "parameters": list(u.parameters)} for u in problem.unknowns]}
@@ -172,7 +172,7 @@ def run_montecarlo(args: argparse.Namespace) -> int:
 
     ok = [t for t in done if not t.error]
     consistent = [t for t in ok if t.consistent]
-    summary = {"scene": {"path": args.scene, "sha256": problem.sha256}, "seed": args.seed, "samples": args.samples,
+    summary = {"scene": {"path": args.scene, "sha256": problem.sha256, "inputs": problem.inputs}, "seed": args.seed, "samples": args.samples,
                "finished": len(done), "interrupted": interrupted, "failed": len(done) - len(ok),
                "evidence": [e.label() for e in problem.evidence],
                "outputs": {c: stats([t.outputs.get(c) for t in ok]) for c in output_columns},

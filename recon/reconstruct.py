@@ -45,6 +45,7 @@ class Problem:
     data: dict  #: the parsed document without evidence and unknowns
     evidence: tuple[Evidence, ...]
     unknowns: tuple[Unknown, ...]
+    inputs: dict = field(default_factory=dict)  #: other files the scene reads: {path as written: sha256}
 
     @classmethod
     def from_file(cls, path: str | Path) -> Problem:
@@ -56,13 +57,11 @@ class Problem:
         unknowns = read_unknowns(data, str(path))
         evidence = read_evidence(data, str(path), [v.id for v in scene.vehicles])
         base = {k: v for k, v in data.items() if k not in ("evidence", "unknowns")}
-        problem = cls(str(path), sha, base, evidence, unknowns)
+        problem = cls(str(path), sha, base, evidence, unknowns, dict(scene.inputs))
         if not unknowns:
             raise SceneError(str(path), "unknowns", "missing: give at least one unknown, e.g. \"vehicles.v1.speed\" = [5.0, 25.0]")
-        mid = [0.5 * (u.bounds[0] + u.bounds[1]) for u in unknowns]
         for u in unknowns:  # every dotted name must resolve (a typo is caught before any run)
             apply_overrides(base, {u.name: 0.5 * (u.bounds[0] + u.bounds[1])}, str(path))
-        del mid
         return problem
 
     @property

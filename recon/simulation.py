@@ -121,7 +121,7 @@ def simulate(
                                         "outline_final": world.outlines[k].tolist()}
                  for k in range(len(world.entities)) if world.obstacle[k]}
     return Result(
-        scene={"name": scene.name, "path": scene.path, "sha256": scene.sha256},
+        scene={"name": scene.name, "path": scene.path, "sha256": scene.sha256, "inputs": dict(scene.inputs)},
         obstacles=obstacles,
         road={"mu": scene.road.mu, "gravity": scene.road.gravity,
               "zones": [{"polygon": [list(p) for p in z.polygon], "mu": z.mu, "name": z.name}

@@ -20,6 +20,7 @@ import re
 import tomllib
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, replace
+from dataclasses import field as dataclass_field
 from os import PathLike
 from pathlib import Path
 from typing import Any
@@ -616,6 +617,7 @@ class _Draft:
     outline: tuple[Point, ...]
     chassis: Chassis | None = None
     after_impact: AfterImpact | None = None
+    inputs: dict = dataclass_field(default_factory=dict)  #: files read for it: {path as written: sha256}
 
     @property
     def body_outline(self) -> tuple[Point, ...]:
@@ -655,13 +657,14 @@ def _check_polygon(t: _Table, points: list[Point]) -> None:
         raise t.error("outline", "must contain the CG (0, 0) strictly inside (body axes: x forward, y left)")
 
 
-def _read_mesh(t: _Table) -> tuple[Point, ...]:
-    """The outline from ``mesh`` (the footprint of a mesh file, see :mod:`recon.scene.mesh`); () without."""
+def _read_mesh(t: _Table) -> tuple[tuple[Point, ...], dict[str, str]]:
+    """The outline from ``mesh`` (the footprint of a mesh file, see :mod:`recon.scene.mesh`) and
+    ``{mesh as written: sha256 of the file}``; ``((), {})`` without."""
     if not t.has("mesh"):
         for key in _MESH_KEYS:
             if t.has(key):
                 raise t.error(key, 'only with mesh = "FILE" (a 3-D mesh of the vehicle)')
-        return ()
+        return (), {}
     if t.has("outline"):
         raise t.error(None, "give mesh or outline, not both")
     # relative to the scene file's folder; a scene built in code ("<scene>") resolves from the cwd
@@ -681,7 +684,11 @@ def _read_mesh(t: _Table) -> tuple[Point, ...]:
     if not max(xmax - xmin, ymax - ymin) <= MAX_LENGTH:
         raise t.error("mesh", f"its footprint is {xmax - xmin:g} x {ymax - ymin:g} m, more than "
                       f"{_limit(MAX_LENGTH)} m: check mesh_units (now {units!r})")
-    return outline
+    try:
+        digest = hashlib.sha256(path.read_bytes()).hexdigest()
+    except OSError as err:  # read a moment ago: gone or changed since
+        raise t.error("mesh", f"{str(path)!r} cannot be read ({err.strerror or type(err).__name__})") from None
+    return outline, {t.string("mesh"): digest}
 
 
 def _read_size(t: _Table, key: str, mesh_outline: tuple[Point, ...]) -> float:
@@ -713,7 +720,7 @@ def _read_vehicle(doc: _Table, index: int, raw: object) -> _Draft:
     velocity = t.point("velocity", None, abs_le=MAX_SPEED)
     if velocity is not None and not math.hypot(*velocity) <= MAX_SPEED:
         raise t.error("velocity", f"speed must be <= {_limit(MAX_SPEED)} m/s, got {math.hypot(*velocity):g}")
-    mesh_outline = _read_mesh(t)
+    mesh_outline, inputs = _read_mesh(t)
     length = _read_size(t, "length", mesh_outline)
     width = _read_size(t, "width", mesh_outline)
     return _Draft(
@@ -732,6 +739,7 @@ def _read_vehicle(doc: _Table, index: int, raw: object) -> _Draft:
         outline=mesh_outline or _read_outline(t),
         chassis=_read_chassis(t, length, width),
         after_impact=_read_after_impact(t),
+        inputs=inputs,
     )
 
 
@@ -919,7 +927,8 @@ def scene_from_dict(data: dict[str, Any], path: str = "<scene>") -> Scene:
     -------
     Scene
         Defaults filled in, ``[placement]`` resolved into the striking vehicle's pose, speeds
-        turned into velocities, outlines counter-clockwise. ``sha256`` is ``""``.
+        turned into velocities, outlines counter-clockwise. ``sha256`` is ``""``; ``inputs`` has
+        the sha256 of every mesh file read.
 
     Raises
     ------
@@ -969,6 +978,7 @@ def scene_from_dict(data: dict[str, Any], path: str = "<scene>") -> Scene:
         description=description,
         placement=placement,
         path=path,
+        inputs={name: digest for d in drafts for name, digest in sorted(d.inputs.items())},
     )
 
 
