@@ -5,6 +5,7 @@ from __future__ import annotations
 import math
 from typing import Any
 
+import numba
 import numpy as np
 import pymunk
 import shapely
@@ -141,7 +142,7 @@ def simulate(
             "duration": t_max,
             "steps": steps,
             "versions": {"recon": _version(), "pymunk": pymunk.version, "shapely": shapely.__version__,
-                         "numpy": np.__version__},
+                         "numpy": np.__version__, "numba": numba.__version__},
         },
         vehicles=vehicles,
         impacts=impacts,
