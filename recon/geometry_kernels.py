@@ -27,6 +27,7 @@ __all__ = [
     "ring_signed_area",
     "line_signed_area_sum",
     "ring_centroid",
+    "line_centroid",
     "locate_on_ring",
     "douglas_peucker_keep",
     "is_simple_ring",
@@ -169,6 +170,20 @@ def ring_centroid(ring: np.ndarray) -> tuple[float, float]:
             my += ring[i, 1]
         return mx / n, my / n
     return sx / (6.0 * a), sy / (6.0 * a)
+
+
+@jit
+def line_centroid(line: np.ndarray) -> tuple[float, float]:
+    """Length-weighted centroid of a polyline (its first vertex if it has no length)."""
+    total = sx = sy = 0.0
+    for i in range(line.shape[0] - 1):
+        length = math.sqrt((line[i + 1, 0] - line[i, 0]) ** 2 + (line[i + 1, 1] - line[i, 1]) ** 2)
+        total += length
+        sx += length * 0.5 * (line[i, 0] + line[i + 1, 0])
+        sy += length * 0.5 * (line[i, 1] + line[i + 1, 1])
+    if total > 0.0:
+        return sx / total, sy / total
+    return line[0, 0], line[0, 1]
 
 
 @jit

@@ -68,6 +68,43 @@ def test_car_into_a_rigid_pole_off_its_centreline_turns_towards_the_pole(side, s
     assert impact.crushed_area["pole"] == pytest.approx(0.0, abs=1e-9)  # rigid: all crush to the car
 
 
+def test_a_pole_impact_depends_continuously_on_where_the_pole_stands():
+    """Moving the pole by a nanometre moves the answer by about as much, not by tens of percent.
+
+    (It did: the rigid pole's zero-area crushed part had a centroid of rounding noise, and the
+    impact plane of an interface wrapped round the pole was unwrapped about whichever of its
+    equal segments rounding made longest.)
+    """
+    def post(y: float) -> np.ndarray:
+        scene = _scene([_car("car", -3.0, speed=13.9)],
+                       [{"id": "pole", "kind": "pole", "center": [0.0, y], "radius": 0.15}], dt=2e-3)
+        p = recon.simulate(scene, stop_after_impact=True).impacts[0].post["car"]
+        return np.array([p["vx"], p["vy"], math.radians(p["yaw_rate_deg_s"])])
+
+    for y in (0.5, 0.3, -0.4):
+        base = post(y)
+        for shift in (1e-12, -1e-9):
+            assert np.abs(post(y + shift) - base).max() <= 1e-6 * np.abs(base).max()
+
+
+def test_a_rigid_bodys_crushed_part_has_no_area_and_sits_on_its_boundary():
+    from recon.geometry import outline_polygon
+    from recon.geometry_kernels import clean_ring
+    from recon.impact import crush
+    import shapely
+
+    car = np.array([[2.25, -0.9], [2.25, 0.9], [-2.25, 0.9], [-2.25, -0.9]])[::-1].copy()
+    theta = np.linspace(0.0, 2.0 * math.pi, 48, endpoint=False)
+    for y in np.linspace(-0.7, 0.7, 57):
+        pole = np.column_stack((2.35 + 0.15 * np.cos(theta), y + 0.15 * np.sin(theta)))
+        overlap = outline_polygon(car).intersection(outline_polygon(pole))
+        ring = clean_ring(shapely.get_coordinates(overlap.exterior), 1e-9)
+        split = crush.split_crushed_region([ring], car, pole, 1.0, 16)  # share 1: the car takes it all
+        assert split.area_2 == 0.0 and split.area_1 == pytest.approx(overlap.area, rel=1e-9)
+        # the pole's "crushed part" is its arc inside the car: its centroid lies within the overlap
+        assert shapely.distance(overlap, shapely.Point(split.centroid_2)) < 1e-9 + 0.15 * (1 - math.cos(math.pi / 48))
+
+
 @pytest.mark.parametrize("model", ["incremental", "rigid"])
 def test_obstacles_go_through_both_impact_models(model):
     scene = _scene([_car("car", -3.0, speed=12.0)],

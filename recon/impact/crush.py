@@ -372,7 +372,7 @@ def split_crushed_region(
         relative_tolerance = INTERFACE_TOLERANCE
     outline_a, outline_b = _ring(outline_a), _ring(outline_b)
     even = _even_params(n_points)
-    interfaces, reg1, reg2, tolerances = [], [], [], []
+    interfaces, reg1, reg2, tolerances, flat1, flat2 = [], [], [], [], [], []
     a1 = a2 = 0.0
     m1 = [0.0, 0.0]  # area moments of the crushed parts
     m2 = [0.0, 0.0]
@@ -384,12 +384,15 @@ def split_crushed_region(
         reg1.append(r1)
         reg2.append(r2)
         tolerances.append(thickness)
+        flat1.append((c1x, c1y))
+        flat2.append((c2x, c2y))
         m1[0] += s1 * c1x
         m1[1] += s1 * c1y
         m2[0] += s2 * c2x
         m2[1] += s2 * c2y
         a1 += s1
         a2 += s2
-    c1 = np.array([m1[0] / a1, m1[1] / a1]) if a1 > 0.0 else np.mean([r.mean(axis=0) for r in reg1], axis=0)
-    c2 = np.array([m2[0] / a2, m2[1] / a2]) if a2 > 0.0 else np.mean([r.mean(axis=0) for r in reg2], axis=0)
+    # a part with no area anywhere (a rigid body's) takes the mean of its per-polygon centroids
+    c1 = np.array([m1[0] / a1, m1[1] / a1]) if a1 > 0.0 else np.mean(flat1, axis=0)
+    c2 = np.array([m2[0] / a2, m2[1] / a2]) if a2 > 0.0 else np.mean(flat2, axis=0)
     return CrushSplit(a1 + a2, a1, a2, interfaces, c1, c2, reg1, reg2, tolerances)

@@ -18,6 +18,7 @@ from recon.geometry_kernels import (
     douglas_peucker_keep,
     exact_sum,
     jit,
+    line_centroid,
     line_signed_area_sum,
     locate_on_ring,
     ring_centroid,
@@ -29,6 +30,8 @@ from recon.geometry_kernels import (
 )
 
 _DUPLICATE = 1e-12  #: [m] points closer than this are one point
+#: a vehicle's part of an overlap smaller than this fraction of the overlap is no area (rounding)
+DEGENERATE_AREA = 1e-12
 
 
 @jit
@@ -305,10 +308,22 @@ def split_ring(ring: np.ndarray, outline_a: np.ndarray, outline_b: np.ndarray, s
     inter, _ = interface_line(alpha, beta, share_1, even, max(relative_tolerance * thickness, min_tolerance))
     r1 = chain_and_back(alpha, inter)
     r2 = chain_and_back(beta, inter)
-    c1x, c1y = ring_centroid(r1)
-    c2x, c2y = ring_centroid(r2)
-    return (inter, r1, r2, abs(ring_signed_area(r1)), abs(ring_signed_area(r2)),
-            c1x, c1y, c2x, c2y, thickness)
+    s1, s2 = abs(ring_signed_area(r1)), abs(ring_signed_area(r2))
+    # a rigid side (share 0 or 1) crushes nothing: its region is its chain walked out and back,
+    # whose shoelace area is rounding (~1e-17 m^2) and whose "centroid" would be noise over
+    # noise. Its area is zero and its centroid that of the chain: the limit of a thin strip.
+    floor = DEGENERATE_AREA * abs(ring_signed_area(ring))
+    if share_1 <= 0.0 or s1 <= floor:
+        s1 = 0.0
+        c1x, c1y = line_centroid(alpha)
+    else:
+        c1x, c1y = ring_centroid(r1)
+    if share_1 >= 1.0 or s2 <= floor:
+        s2 = 0.0
+        c2x, c2y = line_centroid(beta)
+    else:
+        c2x, c2y = ring_centroid(r2)
+    return inter, r1, r2, s1, s2, c1x, c1y, c2x, c2y, thickness
 
 
 @jit
@@ -412,19 +427,28 @@ def simplify_kept(ring: np.ndarray, n_kept: int, tolerance: float) -> np.ndarray
     return stacked(pts, ring[n_kept:], m, ring.shape[0] - n_kept)
 
 
+#: the interfaces' vector sum shorter than this fraction of their length is no direction
+CHORD_FRACTION = 1e-6
+
+
 @jit
 def impact_plane_angle(points: np.ndarray, starts: np.ndarray) -> float:
     """Eq. (11): the length-weighted mean direction of the interface segments [rad].
 
     ``points[starts[i]:starts[i + 1]]`` is interface ``i``; its segments are directed from P to Q.
-    The directions are unwrapped about the (first) longest segment's before the mean, and the
-    sums are exact (:func:`recon.geometry_kernels.exact_sum`), independent of the order.
+    The directions are unwrapped to within pi of the direction of the segments' vector sum (the
+    chord P -> Q of a single interface) before the mean, so that the mean is continuous in the
+    geometry even when the directions span more than pi (an interface wrapped round a pole);
+    without a chord (a closed interface) about the first longest segment. The sums are exact
+    (:func:`recon.geometry_kernels.exact_sum`), independent of the order.
     """
     n_seg = 0
     for i in range(starts.shape[0] - 1):
         n_seg += max(starts[i + 1] - starts[i] - 1, 0)
     lengths = np.empty(n_seg)
     angles = np.empty(n_seg)
+    dxs = np.empty(n_seg)
+    dys = np.empty(n_seg)
     m = 0
     ref, longest = 0.0, -1.0
     for i in range(starts.shape[0] - 1):
@@ -435,11 +459,15 @@ def impact_plane_angle(points: np.ndarray, starts: np.ndarray) -> float:
             if length > 0.0:
                 lengths[m] = length
                 angles[m] = math.atan2(dy, dx)
+                dxs[m], dys[m] = dx, dy
                 if length > longest:
                     ref, longest = angles[m], length
                 m += 1
     if m == 0:
         return 0.0
+    chord_x, chord_y = exact_sum(dxs[:m]), exact_sum(dys[:m])
+    if math.sqrt(chord_x * chord_x + chord_y * chord_y) > CHORD_FRACTION * exact_sum(lengths[:m]):
+        ref = math.atan2(chord_y, chord_x)
     weighted = np.empty(m)
     two_pi = 2.0 * math.pi
     for k in range(m):
