@@ -285,13 +285,21 @@ def _segments_meet(ax: float, ay: float, bx: float, by: float,
             or (o4 == 0.0 and _on_segment(cx, cy, dx, dy, bx, by)))
 
 
+#: [m] a vertex this close to a non-adjacent edge counts as touching it (see is_simple_ring)
+TOUCH_DISTANCE = 1e-12
+
+
 @jit
 def is_simple_ring(ring: np.ndarray) -> bool:
     """A ring of at least three vertices with no repeated vertex, no edge meeting a non-adjacent
     edge and no spike (an edge doubling back along the previous one): a valid polygon shell.
 
     Touching counts as meeting (a shell that touches itself is not valid in the OGC sense that
-    shapely's ``is_valid`` checks). O(n^2) in the vertices, for the small outlines of a step.
+    shapely's ``is_valid`` checks), and so does a vertex within :data:`TOUCH_DISTANCE` of a
+    non-adjacent edge: plain floating-point orientation tests cannot tell such a near-touch
+    from a touch the way GEOS's robust predicates do, so those rings are called not simple
+    (their cost is the repair path, never an invalid shell). O(n^2) in the vertices, for the
+    small outlines of a step.
     """
     n = ring.shape[0]
     if n < 3:
@@ -309,8 +317,9 @@ def is_simple_ring(ring: np.ndarray) -> bool:
     for i in range(n):
         i1 = i + 1 if i + 1 < n else 0
         ax, ay, bx, by = ring[i, 0], ring[i, 1], ring[i1, 0], ring[i1, 1]
-        lo_x, hi_x = min(ax, bx), max(ax, bx)
-        lo_y, hi_y = min(ay, by), max(ay, by)
+        eps = TOUCH_DISTANCE
+        lo_x, hi_x = min(ax, bx) - eps, max(ax, bx) + eps
+        lo_y, hi_y = min(ay, by) - eps, max(ay, by) + eps
         for j in range(i + 2, n):
             j1 = j + 1 if j + 1 < n else 0
             if j1 == i:  # edge j ends where edge i starts: adjacent
@@ -319,6 +328,12 @@ def is_simple_ring(ring: np.ndarray) -> bool:
             if max(cx, dx) < lo_x or min(cx, dx) > hi_x or max(cy, dy) < lo_y or min(cy, dy) > hi_y:
                 continue
             if _segments_meet(ax, ay, bx, by, cx, cy, dx, dy):
+                return False
+            eps2 = eps * eps
+            if (point_segment_distance2(cx, cy, ax, ay, bx, by) < eps2
+                    or point_segment_distance2(dx, dy, ax, ay, bx, by) < eps2
+                    or point_segment_distance2(ax, ay, cx, cy, dx, dy) < eps2
+                    or point_segment_distance2(bx, by, cx, cy, dx, dy) < eps2):
                 return False
     return True
 

@@ -128,3 +128,12 @@ def test_clean_ring_opens_orients_and_cleans():
     closed_cw = np.array([[0, 0], [0, 2], [1, 2], [2, 2], [2, 0], [0, 0.0]])  # clockwise, closed, a mid-edge vertex
     ring = gk.clean_ring(closed_cw, 1e-9)
     assert len(ring) == 4 and gk.ring_signed_area(ring) == pytest.approx(4.0)
+
+
+def test_a_vertex_a_hair_from_another_edge_is_not_simple():
+    # GEOS calls this shell self-touching at 1e-16 m; plain floats may not see the touch, so the
+    # kernel refuses anything within TOUCH_DISTANCE (the caller then repairs with shapely)
+    for gap in (0.0, 1e-16, 1e-13):
+        ring = np.array([[0, 0], [2, 0], [2, 2], [1, gap], [0, 2.0]])
+        assert not gk.is_simple_ring(ring)
+    assert gk.is_simple_ring(np.array([[0, 0], [2, 0], [2, 2], [1, 1e-9], [0, 2.0]]))
