@@ -38,8 +38,10 @@ __all__ = [
     "exact_sum",
 ]
 
-#: compile without Python's division-by-zero checks (numpy's semantics) and cache on disk
-jit = numba.njit(cache=True, nogil=True, error_model="numpy")
+#: compile without Python's division-by-zero checks (numpy's semantics), with index bounds
+#: checked (an IndexError rather than memory corruption should an index ever be wrong; it costs
+#: about 3 % of an impact step), and cache on disk
+jit = numba.njit(cache=True, nogil=True, error_model="numpy", boundscheck=True)
 
 
 # Array plumbing as explicit loops: numpy's concatenate, fancy indexing and negative-step slices
