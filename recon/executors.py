@@ -28,7 +28,7 @@ from typing import Any
 
 from recon.errors import ReconError
 
-__all__ = ["Failed", "run_all", "default_workers"]
+__all__ = ["Failed", "run_all", "default_workers", "start_method"]
 
 
 @dataclass(frozen=True)
@@ -91,7 +91,7 @@ def run_all(fn: Callable[[Any], Any], tasks: Sequence[Any], *, workers: int | No
     return results
 
 
-def _start_method() -> str:
+def start_method() -> str:
     """How worker processes start: ``fork`` on Linux when this process runs a single thread, so
     that a worker begins with the modules (and compiled kernels) already loaded, about 0.5 s
     sooner than a fresh interpreter; ``spawn`` elsewhere (forking a threaded process is unsafe)."""
@@ -106,7 +106,7 @@ def _run_pool(fn: Callable, tasks: list, n: int, results: list, bar: _Progress) 
         if not pending:
             return
         lost: list[int] = []
-        with ProcessPoolExecutor(max_workers=n, mp_context=get_context(_start_method())) as pool:
+        with ProcessPoolExecutor(max_workers=n, mp_context=get_context(start_method())) as pool:
             futures = {pool.submit(_safe, fn, tasks[k]): k for k in pending}
             try:
                 remaining = set(futures)

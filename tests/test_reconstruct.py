@@ -98,16 +98,16 @@ def test_workers_fork_only_from_a_single_threaded_process_on_linux():
     import sys
     import threading
 
-    from recon.executors import _start_method
+    from recon.executors import start_method
 
-    fresh = subprocess.run([sys.executable, "-c", "from recon.executors import _start_method; print(_start_method())"],
+    fresh = subprocess.run([sys.executable, "-c", "from recon.executors import start_method; print(start_method())"],
                            capture_output=True, text=True, check=True).stdout.strip()
     assert fresh == ("fork" if sys.platform == "linux" else "spawn")
     stop = threading.Event()
     other = threading.Thread(target=stop.wait)  # (Dask, for one, leaves a thread behind)
     other.start()
     try:
-        assert _start_method() == "spawn"  # forking a threaded process can deadlock the child
+        assert start_method() == "spawn"  # forking a threaded process can deadlock the child
         assert run_all(math.sqrt, [4.0, 9.0], workers=2, progress=False) == [2.0, 3.0]
     finally:
         stop.set()
