@@ -38,10 +38,21 @@ __all__ = [
     "exact_sum",
 ]
 
-#: compile without Python's division-by-zero checks (numpy's semantics), with index bounds
-#: checked (an IndexError rather than memory corruption should an index ever be wrong; it costs
-#: about 3 % of an impact step), and cache on disk
-jit = numba.njit(cache=True, nogil=True, error_model="numpy", boundscheck=True)
+_OPTIONS = {"nogil": True, "error_model": "numpy", "boundscheck": True}
+
+
+def jit(function):  # type: ignore[no-untyped-def]
+    """Compile ``function`` with numba: without Python's division-by-zero checks (numpy's
+    semantics), with index bounds checked (an IndexError rather than memory corruption should an
+    index ever be wrong; about 3 % of an impact step), cached on disk.
+
+    Where numba finds no writable place for its cache (a read-only install with no usable home
+    directory: numba raises at import), the kernel is compiled in memory in every process instead.
+    """
+    try:
+        return numba.njit(cache=True, **_OPTIONS)(function)
+    except RuntimeError:  # "cannot cache function ...: no locator available for file ..."
+        return numba.njit(cache=False, **_OPTIONS)(function)
 
 
 # Array plumbing as explicit loops: numpy's concatenate, fancy indexing and negative-step slices

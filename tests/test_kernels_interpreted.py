@@ -41,3 +41,18 @@ def test_the_kernels_an_impact_uses_are_cached_after_an_impact():
 
     recon.simulate(recon.load_scene(PAPER).with_impact(dt=5e-3), stop_after_impact=True)
     assert uncached_kernels() == []
+
+
+@pytest.mark.slow  # compiles every kernel afresh (about 15 s)
+def test_without_a_writable_cache_the_kernels_compile_in_memory():
+    script = (
+        "import numba.core.caching as c\n"
+        "for impl in (c.CacheImpl, c.CompileResultCacheImpl):\n"
+        "    impl._locator_classes = []  # as on a read-only install with no home: no cache location\n"
+        + SCRIPT
+    )
+    out = subprocess.run([sys.executable, "-c", script, str(PAPER)], capture_output=True, text=True, timeout=300)
+    assert out.returncode == 0, out.stderr[-2000:]
+    uncached = json.loads(out.stdout)
+    impact = recon.simulate(recon.load_scene(PAPER).with_impact(dt=5e-3), stop_after_impact=True).impacts[0]
+    assert uncached["post"] == impact.post
