@@ -282,6 +282,37 @@ def test_custom_outline_placement_touches() -> None:
     _assert_contact(scene)
 
 
+ROUNDED = tuple((round(2.25 * math.copysign(abs(math.cos(t)) ** 0.3, math.cos(t)), 12),
+                 round(0.9 * math.copysign(abs(math.sin(t)) ** 0.3, math.sin(t)), 12))
+                for t in [2 * math.pi * k / 48 for k in range(48)])
+"""A 4.5 m x 1.8 m superellipse: a car footprint with rounded corners (48 vertices, CCW)."""
+
+
+@pytest.mark.parametrize("angle_deg", [95.0, 120.0, 150.0, 170.0, 178.0])
+def test_a_rounded_corner_touches_with_the_point_that_faces_the_side(angle_deg: float) -> None:
+    outline = [list(p) for p in ROUNDED]
+    striking = _car("s", outline=outline)
+    del striking["position"], striking["heading_deg"]
+    data = {
+        "scene": {"name": "rounded"},
+        "vehicles": [_car("t", heading_deg=90.0), striking],
+        "placement": {"striking": "s", "corner": "front-right", "struck": "t", "side": "right",
+                      "offset": 0.5, "angle_deg": angle_deg},
+    }
+    scene = scene_from_dict(data)  # the vertex nearest the bounding-box corner would overlap at 170 and 178
+    s, t = scene.vehicle("s"), scene.vehicle("t")
+    a, b = _world(s), _world(t)
+    assert a.intersection(b).area <= 1e-9 and a.distance(b) <= TOL
+    approach = geo.rotate(geo.INWARD["right"], t.heading_deg)
+    point = geo.to_world([geo.contact_corner(s.outline, "front-right", s.heading_deg, approach)], s.position,
+                         s.heading_deg)[0]
+    side = geo.to_world([geo.side_point(t.outline, "right", 0.5)], t.position, t.heading_deg)[0]
+    assert point == pytest.approx(side, abs=TOL)
+    # no vertex of the striking car's front-right quarter reaches farther into the struck side
+    reach = [x * approach[0] + y * approach[1] for x, y in geo.to_world(s.outline, s.position, s.heading_deg)]
+    assert max(reach) <= point[0] * approach[0] + point[1] * approach[1] + 1e-9
+
+
 @settings(max_examples=60, deadline=None)
 @given(
     corner=st.sampled_from(sorted(geo.CORNERS)),

@@ -9,7 +9,8 @@ The placement rule: the struck vehicle keeps its pose; the striking vehicle gets
 configurations (:data:`CONFIGURATIONS`) choose that position:
 
 - ``corner-to-side`` (:func:`place_striking`): the named corner of the striking vehicle on the
-  named side of the struck vehicle at the offset point;
+  named side of the struck vehicle at the offset point (of a rounded corner, the point that
+  faces the side at that angle: :func:`contact_corner`);
 - ``front-to-front``, ``front-to-rear`` and ``side-swipe`` (:func:`place_front_to_front`,
   :func:`place_front_to_rear`, :func:`place_side_swipe`): the striking CG is held on a line of
   the struck body axes (``y = offset`` for the first two, ``x = offset`` for a side-swipe) and
@@ -36,6 +37,8 @@ __all__ = [
     "to_world",
     "bounding_box",
     "corner_point",
+    "contact_corner",
+    "INWARD",
     "side_range",
     "side_point",
     "place_striking",
@@ -60,6 +63,9 @@ CORNERS: dict[str, tuple[int, int]] = {
 
 #: Side names of the struck vehicle.
 SIDES: tuple[str, ...] = ("right", "left", "front", "rear")
+
+#: Side name -> unit normal into the vehicle through that side, body axes.
+INWARD: dict[str, Point] = {"right": (0.0, 1.0), "left": (0.0, -1.0), "front": (-1.0, 0.0), "rear": (1.0, 0.0)}
 
 #: Placement configurations; the first is the default.
 CONFIGURATIONS: tuple[str, ...] = ("corner-to-side", "front-to-front", "front-to-rear", "side-swipe")
@@ -217,6 +223,43 @@ def corner_point(outline: Sequence[Sequence[float]], corner: str) -> Point:
     return (float(pts[best, 0]), float(pts[best, 1]))
 
 
+def contact_corner(outline: Sequence[Sequence[float]], corner: str, heading_deg: float,
+                   approach: Sequence[float]) -> Point:
+    """The vertex of the named corner that first meets a straight side approached along ``approach``.
+
+    Of the outline's vertices on the corner's side of the bounding-box centre in both body axes
+    (the corner's quarter), the one farthest along ``approach`` (a global direction) once the
+    outline is turned to ``heading_deg``: where the corner first touches a flat side. For a
+    rectangle that is the corner itself (:func:`corner_point`); for a rounded footprint it is
+    the point of the rounded corner that faces the side, not the one nearest the bounding-box
+    corner. Ties go to the vertex nearest the bounding-box corner.
+
+    Examples
+    --------
+    >>> rounded = [(2.3, -0.6), (2.3, 0.6), (2.2, 0.8), (-2.3, 0.9), (-2.3, -0.9), (1.9, -0.9), (2.2, -0.8)]
+    >>> contact_corner(rounded, "front-right", 180.0, (0.0, 1.0))  # heading -x, side approached along +y
+    (1.9, -0.9)
+    >>> contact_corner(rounded, "front-right", 90.0, (0.0, 1.0))  # nose first
+    (2.3, -0.6)
+    """
+    sx, sy = CORNERS[corner]
+    xmin, ymin, xmax, ymax = bounding_box(outline)
+    xc, yc = 0.5 * (xmin + xmax), 0.5 * (ymin + ymax)
+    target = (xmax if sx > 0 else xmin, ymax if sy > 0 else ymin)
+    c, s = _cos_sin_deg(heading_deg)
+    ax, ay = float(approach[0]), float(approach[1])
+    best, best_key = None, None
+    for x, y in outline:
+        x, y = float(x), float(y)
+        if (x - xc) * sx < 0.0 or (y - yc) * sy < 0.0:
+            continue
+        reach = (c * x - s * y) * ax + (s * x + c * y) * ay
+        key = (-round(reach, 12), math.hypot(x - target[0], y - target[1]))
+        if best_key is None or key < best_key:
+            best, best_key = (x, y), key
+    return best if best is not None else corner_point(outline, corner)
+
+
 def side_range(outline: Sequence[Sequence[float]], side: str) -> tuple[float, float]:
     """The interval an offset on a side may take.
 
@@ -363,7 +406,8 @@ def place_striking(
     """
     heading = (float(struck_heading_deg) + float(angle_deg)) % 360.0
     contact = to_world([side_point(struck_outline, side, offset)], struck_position, struck_heading_deg)[0]
-    cx, cy = rotate(corner_point(striking_outline, corner), heading)
+    approach = rotate(INWARD[side], struck_heading_deg)  # the striking corner moves into the struck side
+    cx, cy = rotate(contact_corner(striking_outline, corner, heading, approach), heading)
     return (contact[0] - cx, contact[1] - cy), heading
 
 
