@@ -17,7 +17,9 @@ Driver ``inputs`` rows ``[t, steer_deg, brake]`` are interpolated linearly (held
 ends): they set the front steer angle and a braking fraction applied to every wheel that is not
 locked (the larger of it and the wheel's own fraction).
 
-Wheel loads are static, from the CG position: load transfer is not modelled.
+Wheel loads are static, from the CG position, unless the chassis gives ``cg_height``: then the
+loads carry the quasi-static load transfer of the CG acceleration of the previous step
+(:func:`wheel_loads`): braking loads the front axle, a turn the outer wheels.
 
 So that explicit time stepping cannot reverse a slip (the jitter of stiff tires at low speed), no
 wheel force may exceed what would bring its own share of the body's effective mass to zero
@@ -34,7 +36,7 @@ from dataclasses import dataclass, replace
 from recon.scene.model import WHEELS, AfterImpact, Chassis
 from recon.tires.base import TireModel
 
-__all__ = ["WheelSet", "body_drag", "static_wheel_loads", "wheel_forces"]
+__all__ = ["WheelSet", "body_drag", "static_wheel_loads", "wheel_loads", "wheel_forces"]
 
 
 def static_wheel_loads(chassis: Chassis, mass: float, gravity: float) -> tuple[float, float, float, float]:
@@ -63,6 +65,11 @@ class WheelSet:
     mass_lat: tuple[float, ...] = ()  #: [kg] ... along y
     drag: float = 0.0  #: [m/s^2] body drag deceleration against the CG velocity (after_impact.drag * g)
     input_steers: bool = True  #: False once a crush has knocked the steer over (inputs brake only)
+    mass: float = 0.0  #: [kg]
+    cg_height: float = 0.0  #: [m]; 0: static loads, no load transfer
+    wheelbase: float = 0.0  #: [m]
+    tracks: tuple[float, float] = (0.0, 0.0)  #: [m] front, rear
+    roll_share_front: float = 0.5  #: [-] the front axle's share of the lateral load transfer
 
     @classmethod
     def build(cls, chassis: Chassis, mass: float, yaw_inertia: float, gravity: float, tire: TireModel) -> WheelSet:
@@ -84,6 +91,11 @@ class WheelSet:
             input_brake=tuple(r[2] for r in rows),
             mass_long=tuple(0.25 / (1.0 / mass + py * py / yaw_inertia) for px, py in positions),
             mass_lat=tuple(0.25 / (1.0 / mass + px * px / yaw_inertia) for px, py in positions),
+            mass=mass,
+            cg_height=chassis.cg_height or 0.0,
+            wheelbase=chassis.wheelbase,
+            tracks=(chassis.track_front, chassis.track_rear),
+            roll_share_front=chassis.roll_share_front,
         )
 
     def driver(self, t: float) -> tuple[float, float]:
@@ -130,6 +142,32 @@ class WheelSet:
                 for name, lk, b in zip(WHEELS, self.locked, self.brake)}
 
 
+def wheel_loads(wheels: WheelSet, accel_x: float, accel_y: float) -> tuple[float, ...]:
+    """[N] wheel loads in WHEELS order with the quasi-static load transfer of a CG acceleration.
+
+    ``accel_x``, ``accel_y`` [m/s^2] are the CG acceleration in body axes (x forward, y left).
+    With CG height h, wheelbase L, tracks t_f and t_r and the front share s of the roll moment:
+
+    * longitudinal: the front axle gains ``-m a_x h / L`` (braking, a_x < 0, loads it), the rear
+      axle loses as much, split equally between the axle's wheels;
+    * lateral: on the front axle the right wheel gains ``s m a_y h / t_f`` and the left loses it
+      (a_y > 0, a turn to the left, loads the right, outer, wheels); on the rear ``(1 - s)`` and t_r.
+
+    The total stays m g. A load that would go negative is zero (the wheel lifts; the total then
+    exceeds m g by that amount -- the model is not meant for rollover). Static loads when the
+    chassis has no ``cg_height``.
+    """
+    if wheels.cg_height <= 0.0 or (accel_x == 0.0 and accel_y == 0.0):
+        return wheels.loads
+    mh = wheels.mass * wheels.cg_height
+    axle = -0.5 * mh * accel_x / wheels.wheelbase  # per front wheel; minus that per rear wheel
+    front = wheels.roll_share_front * mh * accel_y / wheels.tracks[0]
+    rear = (1.0 - wheels.roll_share_front) * mh * accel_y / wheels.tracks[1]
+    fl, fr, rl, rr = wheels.loads  # WHEELS: front_left, front_right, rear_left, rear_right
+    return (max(fl + axle - front, 0.0), max(fr + axle + front, 0.0),
+            max(rl - axle - rear, 0.0), max(rr - axle + rear, 0.0))
+
+
 def _clamp(force: float, velocity: float, mass: float, dt: float) -> float:
     """Limit a force that opposes ``velocity`` so that one step cannot reverse it."""
     limit = mass * abs(velocity) / dt
@@ -139,6 +177,7 @@ def _clamp(force: float, velocity: float, mass: float, dt: float) -> float:
 def wheel_forces(
     wheels: WheelSet, angle: float, velocity: tuple[float, float], yaw_rate: float,
     position: tuple[float, float], t: float, dt: float, mu_at: Callable[[float, float], float],
+    accel: tuple[float, float] = (0.0, 0.0),
 ) -> list[tuple[float, float]]:
     """Force of the road on each wheel, body axes, in WHEELS order [N].
 
@@ -150,6 +189,8 @@ def wheel_forces(
         [s] the time (for the driver inputs) and the step (for the no-reversal limit).
     mu_at : callable
         ``mu_at(x, y)``: tire-road friction at a global point.
+    accel : (float, float)
+        [m/s^2] CG acceleration in body axes, for the load transfer (:func:`wheel_loads`).
     """
     c, s = math.cos(angle), math.sin(angle)
     vx, vy = velocity
@@ -157,6 +198,7 @@ def wheel_forces(
     steer, brake_input = wheels.driver(t)
     cos_d, sin_d = math.cos(steer), math.sin(steer)
     uniform_mu = getattr(mu_at, "uniform", None)  # no zones: one mu, no per-wheel lookup
+    loads = wheel_loads(wheels, accel[0], accel[1])
     out = []
     for i, (px, py) in enumerate(wheels.positions):
         ux, uy = vbx - yaw_rate * py, vby + yaw_rate * px  # contact-patch velocity, body axes
@@ -169,7 +211,7 @@ def wheel_forces(
         if speed <= 1e-9:
             out.append((0.0, 0.0))
             continue
-        load = wheels.loads[i]
+        load = loads[i]
         if uniform_mu is not None:
             mu = uniform_mu
         else:

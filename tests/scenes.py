@@ -13,7 +13,7 @@ PAPER = ROOT / "scenes" / "paper_table1.toml"
 
 
 CHASSIS_KEYS = ("wheelbase", "track_front", "track_rear", "cg_to_front_axle", "wheels", "rolling_resistance",
-                "steer_deg", "tire_model", "tire_params", "inputs")
+                "steer_deg", "tire_model", "tire_params", "inputs", "cg_height", "roll_share_front")
 
 
 def paper_dict(tires: bool = True) -> dict:

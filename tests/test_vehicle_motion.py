@@ -148,3 +148,45 @@ def test_the_python_api_takes_a_tire_model_object():
     # Coulomb on free wheels: only lateral slip is resisted, so a straight roll keeps its speed
     # but for the rolling resistance
     assert result.settings["tire_models"] == {"car": "coulomb"}
+
+
+# --------------------------------------------------------------------------- load transfer
+
+
+def test_wheel_loads_move_forward_under_braking_and_outward_in_a_turn():
+    from recon.tires import get_tire_model
+    from recon.vehicle import WheelSet, static_wheel_loads, wheel_loads
+
+    chassis = car_scene(cg_height=0.55, roll_share_front=0.6).vehicle("car").chassis
+    m = 1500.0
+    wheels = WheelSet.build(chassis, m, 2500.0, G, get_tire_model("linear"))
+    static = static_wheel_loads(chassis, m, G)
+    assert wheel_loads(wheels, 0.0, 0.0) == static
+    braking = wheel_loads(wheels, -6.0, 0.0)  # FL, FR, RL, RR
+    assert sum(braking) == pytest.approx(m * G, rel=1e-12)
+    assert braking[0] - static[0] == pytest.approx(0.5 * m * 6.0 * 0.55 / 2.7, rel=1e-12)
+    assert braking[2] - static[2] == pytest.approx(-0.5 * m * 6.0 * 0.55 / 2.7, rel=1e-12)
+    left_turn = wheel_loads(wheels, 0.0, 4.0)  # accelerating to the left: the right wheels are outside
+    assert sum(left_turn) == pytest.approx(m * G, rel=1e-12)
+    assert left_turn[1] - static[1] == pytest.approx(0.6 * m * 4.0 * 0.55 / 1.55, rel=1e-12)
+    assert left_turn[0] - static[0] == pytest.approx(-0.6 * m * 4.0 * 0.55 / 1.55, rel=1e-12)
+    assert left_turn[3] - static[3] == pytest.approx(0.4 * m * 4.0 * 0.55 / 1.55, rel=1e-12)
+    assert min(wheel_loads(wheels, 0.0, 30.0)) == 0.0  # an inner wheel lifts, never pulls
+    flat = WheelSet.build(car_scene().vehicle("car").chassis, m, 2500.0, G, get_tire_model("linear"))
+    assert wheel_loads(flat, -6.0, 4.0) == static_wheel_loads(car_scene().vehicle("car").chassis, m, G)
+
+
+@pytest.mark.parametrize("axle", ["front", "rear"])
+@pytest.mark.parametrize("cg_height", [None, 0.55])
+def test_one_axle_locked_stops_as_the_load_transfer_predicts(axle, cg_height):
+    """Braking on one axle: m a = mu N_axle with N_front = m (g b + a h) / L, N_rear = m (g a_f - a h) / L."""
+    v, mu, wheelbase, a_f = 20.0, 0.8, 2.7, 1.2
+    b = wheelbase - a_f
+    locked = {f"{axle}_left": "locked", f"{axle}_right": "locked"}
+    extra = {} if cg_height is None else {"cg_height": cg_height}
+    result = recon.simulate(car_scene(speed=v, mu=mu, wheels=locked, rolling_resistance=0.0,
+                                      cg_to_front_axle=a_f, duration=40.0, simulation={"dt": 0.002}, **extra))
+    h = cg_height or 0.0
+    decel = mu * G * b / (wheelbase - mu * h) if axle == "front" else mu * G * a_f / (wheelbase + mu * h)
+    assert result.vehicles["car"].final["at_rest"]
+    assert _distance(result) == pytest.approx(v * v / (2 * decel), rel=0.01)

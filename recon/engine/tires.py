@@ -10,6 +10,8 @@ so that an impact step pays no Python callback.
 
 from __future__ import annotations
 
+import math
+
 import pymunk
 
 from recon.vehicle import WheelSet, body_drag, wheel_forces
@@ -33,6 +35,8 @@ class TireDrive:
         self.mu_at = mu_at
         self._enabled = True
         self.body: pymunk.Body | None = None
+        #: [m/s^2] CG acceleration (body axes) from the last step's road forces: the load transfer
+        self.accel: tuple[float, float] = (0.0, 0.0)
         self.at_rest = False
         self.error: BaseException | None = None
 
@@ -51,6 +55,8 @@ class TireDrive:
         value = bool(value)
         if value != self._enabled and self.body is not None:
             self.body.velocity_func = self if value else pymunk.Body.update_velocity
+        if value != self._enabled:
+            self.accel = (0.0, 0.0)  # an impact came between: no stale load transfer
         self._enabled = value
 
     def __call__(self, body: pymunk.Body, gravity: pymunk.Vec2d, damping: float, dt: float) -> None:
@@ -58,16 +64,25 @@ class TireDrive:
         if self.at_rest:
             body.velocity = (0.0, 0.0)
             body.angular_velocity = 0.0
+            self.accel = (0.0, 0.0)
             return
         if self._enabled:
             try:
-                forces = wheel_forces(self.wheels, body.angle, tuple(body.velocity), body.angular_velocity,
-                                      tuple(body.position), self.clock.t, dt, self.mu_at)
-                for force, point in zip(forces, self.wheels.positions):
+                wheels = self.wheels
+                forces = wheel_forces(wheels, body.angle, tuple(body.velocity), body.angular_velocity,
+                                      tuple(body.position), self.clock.t, dt, self.mu_at, self.accel)
+                for force, point in zip(forces, wheels.positions):
                     body.apply_force_at_local_point(force, point)
-                if self.wheels.drag > 0.0:
-                    body.apply_force_at_world_point(body_drag(self.wheels, tuple(body.velocity), body.mass, dt),
-                                                    body.position)
+                if wheels.drag > 0.0:
+                    drag = body_drag(wheels, tuple(body.velocity), body.mass, dt)
+                    body.apply_force_at_world_point(drag, body.position)
+                if wheels.cg_height > 0.0:
+                    fx = sum(f[0] for f in forces)
+                    fy = sum(f[1] for f in forces)
+                    if wheels.drag > 0.0:  # the drag is global: into body axes
+                        c, s = math.cos(body.angle), math.sin(body.angle)
+                        fx, fy = fx + c * drag[0] + s * drag[1], fy - s * drag[0] + c * drag[1]
+                    self.accel = (fx / body.mass, fy / body.mass)
             except Exception as exc:  # pymunk swallows callback exceptions: keep it for after step()
                 self.error = exc
         pymunk.Body.update_velocity(body, gravity, damping, dt)

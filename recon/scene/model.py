@@ -50,7 +50,8 @@ class Chassis:
 
     Wheels sit at (+-track/2) on the front axle (``cg_to_front_axle`` ahead of the CG) and on
     the rear axle (``wheelbase - cg_to_front_axle`` behind it). Wheel loads are static (from the
-    CG position): load transfer is not modelled.
+    CG position), plus quasi-static load transfer when ``cg_height`` is given (see
+    :func:`recon.vehicle.wheel_loads`).
     """
 
     wheelbase: float  #: [m]
@@ -63,6 +64,8 @@ class Chassis:
     tire_model: str = "linear"  #: a registered tire model name
     tire_params: tuple[tuple[str, float], ...] = ()  #: the model's parameters, as given
     inputs: tuple[tuple[float, float, float], ...] = ()  #: [t s, steer_deg, brake 0..1] rows
+    cg_height: float | None = None  #: [m] CG above the road; None: static wheel loads (no load transfer)
+    roll_share_front: float = 0.5  #: [-] the front axle's share of the lateral load transfer
 
     @property
     def cg_to_rear_axle(self) -> float:

@@ -62,6 +62,7 @@ MAX_MASS = 1e6  #: [kg]
 MAX_YAW_INERTIA = 1e9  #: [kg m^2]
 MAX_STIFFNESS = 1e10  #: [N/m^2]
 MAX_LENGTH = 50.0  #: [m] length, width and every outline coordinate
+MAX_CG_HEIGHT = 5.0  #: [m] CG height above the road
 MAX_COORDINATE = 1e5  #: [m] each component of a global position
 MAX_YAW_RATE = 3600.0  #: [deg/s]
 MAX_DT = 0.05  #: [s] impact time step
@@ -100,6 +101,8 @@ _CHASSIS_KEYS = (
     "tire_params",
     "inputs",
     "after_impact",
+    "cg_height",
+    "roll_share_front",
 )
 _AFTER_IMPACT_KEYS = ("wheels", "rolling_resistance", "steer_deg", "drag", "wheel_damage", "jam_distance",
                       "inputs") + WHEELS
@@ -584,6 +587,9 @@ def _read_chassis(t: _Table, length: float, width: float) -> Chassis | None:
     if not cg_front < wheelbase:
         raise t.error("cg_to_front_axle", f"must be < wheelbase ({_limit(wheelbase)} m), got {_show(cg_front)}")
     tire_model, tire_params = _read_tire(t)
+    cg_height = t.number("cg_height", None, gt=0.0, le=MAX_CG_HEIGHT)
+    if cg_height is None and t.has("roll_share_front"):
+        raise t.error("roll_share_front", "only with cg_height [m] (the lateral load transfer needs the CG height)")
     return Chassis(
         wheelbase=wheelbase,
         track_front=track_front,
@@ -595,6 +601,8 @@ def _read_chassis(t: _Table, length: float, width: float) -> Chassis | None:
         tire_model=tire_model,
         tire_params=tire_params,
         inputs=_read_inputs(t),
+        cg_height=cg_height,
+        roll_share_front=t.number("roll_share_front", 0.5, ge=0.0, le=1.0),
     )
 
 
