@@ -63,12 +63,12 @@ def _parser() -> argparse.ArgumentParser:
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of the ``recon`` console script; returns the exit status."""
     args = _parser().parse_args(argv)
-    if args.command in ("run", "sweep", "fit", "montecarlo") and sys.stderr.isatty():
-        from recon.compiled import COMPILE_NOTICE, uncached_kernels
-
-        if uncached_kernels():
-            print(COMPILE_NOTICE, file=sys.stderr)
     try:
+        if args.command in ("run", "sweep", "fit", "montecarlo") and sys.stderr.isatty():
+            from recon.compiled import COMPILE_NOTICE, uncached_kernels
+
+            if uncached_kernels():
+                print(COMPILE_NOTICE, file=sys.stderr)
         if args.command == "run":
             return _run(args)
         if args.command == "check":

@@ -28,7 +28,7 @@ from typing import Any
 
 from recon.errors import ReconError
 
-__all__ = ["Failed", "run_all", "default_workers", "start_method"]
+__all__ = ["Failed", "run_all", "default_workers", "start_method", "pool_context"]
 
 
 @dataclass(frozen=True)
@@ -92,12 +92,26 @@ def run_all(fn: Callable[[Any], Any], tasks: Sequence[Any], *, workers: int | No
 
 
 def start_method() -> str:
-    """How worker processes start: ``fork`` on Linux when this process runs a single thread, so
-    that a worker begins with the modules (and compiled kernels) already loaded, about 0.5 s
-    sooner than a fresh interpreter; ``spawn`` elsewhere (forking a threaded process is unsafe)."""
-    if sys.platform == "linux" and threading.active_count() == 1:
+    """How worker processes start: ``fork`` on Linux, on Python before 3.12, when this process
+    runs a single Python thread, so that a worker begins with the modules and the compiled
+    kernels already loaded (about 1 s sooner than a fresh interpreter); ``spawn`` otherwise.
+    Python 3.12 deprecates forking a process whose libraries run threads (numpy's BLAS and
+    numba's compiler each start one), and forking a process with other Python threads is unsafe.
+    """
+    if sys.platform == "linux" and sys.version_info < (3, 12) and threading.active_count() == 1:
         return "fork"
     return "spawn"
+
+
+def pool_context() -> Any:
+    """The multiprocessing context for a worker pool; before a fork, the kernels are loaded here
+    (:func:`recon.compiled.load_kernels`) so that no worker compiles them."""
+    method = start_method()
+    if method == "fork":
+        from recon.compiled import load_kernels
+
+        load_kernels()
+    return get_context(method)
 
 
 def _run_pool(fn: Callable, tasks: list, n: int, results: list, bar: _Progress) -> None:
@@ -106,7 +120,7 @@ def _run_pool(fn: Callable, tasks: list, n: int, results: list, bar: _Progress) 
         if not pending:
             return
         lost: list[int] = []
-        with ProcessPoolExecutor(max_workers=n, mp_context=get_context(start_method())) as pool:
+        with ProcessPoolExecutor(max_workers=n, mp_context=pool_context()) as pool:
             futures = {pool.submit(_safe, fn, tasks[k]): k for k in pending}
             try:
                 remaining = set(futures)

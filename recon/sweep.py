@@ -9,8 +9,8 @@ paper's Fig. 8).
 Parallelism and determinism
 ---------------------------
 The runs are independent. They go to a :class:`concurrent.futures.ProcessPoolExecutor` whose
-workers start as :func:`recon.executors.start_method` says (``fork`` on Linux from a
-single-threaded process, ``spawn`` otherwise). Each task carries only the file path, the file's sha256, the overrides and the
+workers start as :func:`recon.executors.start_method` says (``fork`` on Linux before Python
+3.12 from a single-threaded process, with the kernels loaded first; ``spawn`` otherwise). Each task carries only the file path, the file's sha256, the overrides and the
 model name (plain data, never pymunk objects). The worker reads the file again, checks the
 sha256, applies the overrides and validates the result with ``scene_from_dict``, then calls
 :func:`recon.simulate`. A run is deterministic, so it gives the same numbers in any process.
@@ -33,7 +33,6 @@ import io
 import itertools
 import json
 import math
-import multiprocessing
 import os
 import sys
 import tempfile
@@ -44,7 +43,7 @@ from pathlib import Path
 from typing import Any, TextIO
 
 from recon.errors import ReconError
-from recon.executors import start_method
+from recon.executors import pool_context
 from recon.scene.overrides import apply_overrides, read_document
 
 __all__ = ["run_sweep", "sweep_columns", "IMPACT_COLUMNS", "CSV_NAME", "PNG_NAME"]
@@ -214,7 +213,7 @@ def _execute(tasks: list[tuple], n_workers: int, bar: _Progress) -> list[dict]:
                 rows[task[0]] = _run_one(task)
                 bar.draw(task[0] + 1)
         else:
-            with ProcessPoolExecutor(max_workers=n_workers, mp_context=multiprocessing.get_context(start_method())) as pool:
+            with ProcessPoolExecutor(max_workers=n_workers, mp_context=pool_context()) as pool:
                 pending = {pool.submit(_run_one, task): task[0] for task in tasks}
                 try:
                     done = 0

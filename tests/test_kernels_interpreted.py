@@ -56,3 +56,10 @@ def test_without_a_writable_cache_the_kernels_compile_in_memory():
     uncached = json.loads(out.stdout)
     impact = recon.simulate(recon.load_scene(PAPER).with_impact(dt=5e-3), stop_after_impact=True).impacts[0]
     assert uncached["post"] == impact.post
+
+
+def test_load_kernels_loads_every_kernel_an_impact_uses():
+    from recon.compiled import _entry_points, load_kernels
+
+    load_kernels()
+    assert all(kernel.signatures for kernel in _entry_points())  # each compiled for its arguments

@@ -223,13 +223,14 @@ def test_the_result_records_the_mesh_files_digest(tmp_path: Path) -> None:
     doc["vehicles"][1]["mesh"] = "sedan.stl"
     scene = scene_from_dict(copy.deepcopy(doc), str(tmp_path / "scene.toml"))
     digest = hashlib.sha256((tmp_path / "sedan.stl").read_bytes()).hexdigest()
-    assert scene.inputs == {"sedan.stl": digest}
+    assert scene.inputs == (("sedan.stl", digest),)
+    assert hash(scene)  # a Scene stays hashable
     assert recon.simulate(scene, duration=0.05).to_dict()["scene"]["inputs"] == {"sedan.stl": digest}
     # the same scene text with another mesh file under that name is another input
     _save(_box(extents=(4.6, 1.8, 1.4)), tmp_path / "sedan.stl")
-    changed = scene_from_dict(copy.deepcopy(doc), str(tmp_path / "scene.toml")).inputs["sedan.stl"]
+    changed = dict(scene_from_dict(copy.deepcopy(doc), str(tmp_path / "scene.toml")).inputs)["sedan.stl"]
     assert changed != digest
-    assert load_scene(ROOT / "scenes" / "paper_table1.toml").inputs == {}  # no mesh, no inputs
+    assert load_scene(ROOT / "scenes" / "paper_table1.toml").inputs == ()  # no mesh, no inputs
 
 
 def test_length_and_width_default_from_the_mesh_or_are_checked() -> None:

@@ -102,7 +102,7 @@ def test_workers_fork_only_from_a_single_threaded_process_on_linux():
 
     fresh = subprocess.run([sys.executable, "-c", "from recon.executors import start_method; print(start_method())"],
                            capture_output=True, text=True, check=True).stdout.strip()
-    assert fresh == ("fork" if sys.platform == "linux" else "spawn")
+    assert fresh == ("fork" if sys.platform == "linux" and sys.version_info < (3, 12) else "spawn")
     stop = threading.Event()
     other = threading.Thread(target=stop.wait)  # (Dask, for one, leaves a thread behind)
     other.start()

@@ -313,6 +313,24 @@ def test_a_rounded_corner_touches_with_the_point_that_faces_the_side(angle_deg: 
     assert max(reach) <= point[0] * approach[0] + point[1] * approach[1] + 1e-9
 
 
+@pytest.mark.parametrize("striking, offset, angle_deg", [
+    # a rectangle drawn with mid-edge vertices: its corner is still the corner
+    ([[2.25, -0.9], [2.25, 0.0], [2.25, 0.9], [0.0, 0.9], [-2.25, 0.9], [-2.25, -0.9], [0.0, -0.9]], -0.733, 165.0),
+    # a chamfered car into a chamfered front: the side is slanted at the offset
+    ([[2.3, -0.6], [2.3, 0.6], [2.0, 0.9], [-2.3, 0.9], [-2.3, -0.9], [2.0, -0.9]], -0.79, 201.97),
+])
+def test_corner_placement_onto_a_chamfered_front_touches(striking, offset, angle_deg) -> None:
+    chamfered = [[2.3, -0.6], [2.3, 0.6], [2.0, 0.9], [-2.3, 0.9], [-2.3, -0.9], [2.0, -0.9]]
+    s = _car("s", outline=striking, length=4.5 if len(striking) == 7 else 4.6)
+    del s["position"], s["heading_deg"]
+    data = {"scene": {"name": "chamfered"}, "vehicles": [_car("t", outline=chamfered, length=4.6, heading_deg=90.0), s],
+            "placement": {"striking": "s", "corner": "front-right", "struck": "t", "side": "front",
+                          "offset": offset, "angle_deg": angle_deg}}
+    scene = scene_from_dict(data)
+    a, b = _world(scene.vehicle("s")), _world(scene.vehicle("t"))
+    assert a.intersection(b).area <= 1e-9 and a.distance(b) <= TOL
+
+
 @settings(max_examples=60, deadline=None)
 @given(
     corner=st.sampled_from(sorted(geo.CORNERS)),

@@ -227,8 +227,8 @@ class Scene:
     placement: Placement | None = None
     path: str = "<scene>"  #: the file it came from, as the user named it
     sha256: str = ""  #: of the file's bytes ("" for scenes built in code)
-    #: the other files the scene read (mesh footprints): {path as written in the scene: sha256}
-    inputs: dict = field(default_factory=dict)
+    #: the other files the scene read (mesh footprints): ((path as written in the scene, sha256), ...)
+    inputs: tuple[tuple[str, str], ...] = ()
 
     def vehicle(self, vehicle_id: str) -> VehicleSpec:
         """The vehicle with this id (KeyError if none)."""

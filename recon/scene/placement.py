@@ -38,6 +38,7 @@ __all__ = [
     "bounding_box",
     "corner_point",
     "contact_corner",
+    "inward_normal",
     "INWARD",
     "side_range",
     "side_point",
@@ -63,6 +64,9 @@ CORNERS: dict[str, tuple[int, int]] = {
 
 #: Side names of the struck vehicle.
 SIDES: tuple[str, ...] = ("right", "left", "front", "rear")
+
+#: [m^2] outlines overlapping by no more than this only touch
+TOUCH_AREA = 1e-9
 
 #: Side name -> unit normal into the vehicle through that side, body axes.
 INWARD: dict[str, Point] = {"right": (0.0, 1.0), "left": (0.0, -1.0), "front": (-1.0, 0.0), "rear": (1.0, 0.0)}
@@ -227,8 +231,8 @@ def contact_corner(outline: Sequence[Sequence[float]], corner: str, heading_deg:
                    approach: Sequence[float]) -> Point:
     """The vertex of the named corner that first meets a straight side approached along ``approach``.
 
-    Of the outline's vertices on the corner's side of the bounding-box centre in both body axes
-    (the corner's quarter), the one farthest along ``approach`` (a global direction) once the
+    Of the outline's vertices strictly on the corner's side of the bounding-box centre in both
+    body axes (the corner's quarter), the one farthest along ``approach`` (a global direction) once the
     outline is turned to ``heading_deg``: where the corner first touches a flat side. For a
     rectangle that is the corner itself (:func:`corner_point`); for a rounded footprint it is
     the point of the rounded corner that faces the side, not the one nearest the bounding-box
@@ -251,8 +255,8 @@ def contact_corner(outline: Sequence[Sequence[float]], corner: str, heading_deg:
     best, best_key = None, None
     for x, y in outline:
         x, y = float(x), float(y)
-        if (x - xc) * sx < 0.0 or (y - yc) * sy < 0.0:
-            continue
+        if (x - xc) * sx <= 0.0 or (y - yc) * sy <= 0.0:
+            continue  # not strictly in the corner's quarter (a mid-edge vertex is no corner)
         reach = (c * x - s * y) * ax + (s * x + c * y) * ay
         key = (-round(reach, 12), math.hypot(x - target[0], y - target[1]))
         if best_key is None or key < best_key:
@@ -371,6 +375,12 @@ def place_striking(
 ) -> tuple[Point, float]:
     """Pose of the striking vehicle whose corner touches the struck vehicle's side.
 
+    The corner's contact vertex is the one that reaches farthest into the side along its inward
+    normal at the offset point (:func:`contact_corner`, :func:`inward_normal`); should that pose
+    overlap the struck vehicle (a side curved at the offset), the vertex nearest the
+    bounding-box corner (:func:`corner_point`) is tried. If both overlap, the pose with the
+    smaller overlap is returned and the caller reports it.
+
     Parameters
     ----------
     striking_outline, struck_outline : sequence of (x, y)
@@ -405,10 +415,42 @@ def place_striking(
     210.0
     """
     heading = (float(struck_heading_deg) + float(angle_deg)) % 360.0
-    contact = to_world([side_point(struck_outline, side, offset)], struck_position, struck_heading_deg)[0]
-    approach = rotate(INWARD[side], struck_heading_deg)  # the striking corner moves into the struck side
-    cx, cy = rotate(contact_corner(striking_outline, corner, heading, approach), heading)
-    return (contact[0] - cx, contact[1] - cy), heading
+    side_body = side_point(struck_outline, side, offset)
+    contact = to_world([side_body], struck_position, struck_heading_deg)[0]
+    # the striking corner moves into the struck side along its inward normal there
+    approach = rotate(inward_normal(struck_outline, side_body, INWARD[side]), struck_heading_deg)
+    struck_world = to_world(struck_outline, struck_position, struck_heading_deg)
+    best = None
+    for vertex in (contact_corner(striking_outline, corner, heading, approach), corner_point(striking_outline, corner)):
+        cx, cy = rotate(vertex, heading)
+        pose = (contact[0] - cx, contact[1] - cy), heading
+        overlap = overlap_area(to_world(striking_outline, *pose), struck_world)
+        if overlap <= TOUCH_AREA:
+            return pose
+        if best is None or overlap < best[0]:
+            best = (overlap, pose)
+    return best[1]  # both overlap: the caller reports it
+
+
+def inward_normal(outline: Sequence[Sequence[float]], point: Sequence[float], default: Point) -> Point:
+    """Unit normal into a counter-clockwise outline at a point of its boundary (body axes).
+
+    The left normal of the edge the point lies on; at a vertex, the mean of its two edges'
+    normals; ``default`` if the point is on no edge (within 1 um).
+    """
+    px, py = float(point[0]), float(point[1])
+    pts = [(float(x), float(y)) for x, y in outline]
+    nx = ny = 0.0
+    for (ax, ay), (bx, by) in zip(pts, pts[1:] + pts[:1]):
+        dx, dy = bx - ax, by - ay
+        length = math.hypot(dx, dy)
+        if length == 0.0:
+            continue
+        t = min(max(((px - ax) * dx + (py - ay) * dy) / (length * length), 0.0), 1.0)
+        if math.hypot(px - (ax + t * dx), py - (ay + t * dy)) <= 1e-6:
+            nx, ny = nx - dy / length, ny + dx / length
+    norm = math.hypot(nx, ny)
+    return (nx / norm, ny / norm) if norm > 0.0 else default
 
 
 def contact_shift(

@@ -54,7 +54,7 @@ __all__ = ["load_scene", "scene_from_dict"]
 Point = tuple[float, float]
 
 #: Intersection area above which two vehicles overlap [m^2]; touching (zero area) is allowed.
-OVERLAP_TOLERANCE = 1e-9
+OVERLAP_TOLERANCE = geo.TOUCH_AREA
 
 # Absurd-value guards. A value beyond these is almost certainly a unit or typing mistake.
 MAX_SPEED = 100.0  #: [m/s] initial CG speed
@@ -986,7 +986,7 @@ def scene_from_dict(data: dict[str, Any], path: str = "<scene>") -> Scene:
         description=description,
         placement=placement,
         path=path,
-        inputs={name: digest for d in drafts for name, digest in sorted(d.inputs.items())},
+        inputs=tuple(sorted({name: digest for d in drafts for name, digest in d.inputs.items()}.items())),
     )
 
 
