@@ -8,9 +8,8 @@ paper's Fig. 8).
 
 Parallelism and determinism
 ---------------------------
-The runs are independent. They go to a :class:`concurrent.futures.ProcessPoolExecutor` whose
-workers start as :func:`recon.executors.start_method` says (``fork`` on Linux before Python
-3.12 from a single-threaded process, with the kernels loaded first; ``spawn`` otherwise). Each task carries only the file path, the file's sha256, the overrides and the
+The runs are independent. They go to :func:`recon.executors.run_all` (a process pool, the one
+``recon fit`` and ``recon montecarlo`` use). Each task carries only the file path, the file's sha256, the overrides and the
 model name (plain data, never pymunk objects). The worker reads the file again, checks the
 sha256, applies the overrides and validates the result with ``scene_from_dict``, then calls
 :func:`recon.simulate`. A run is deterministic, so it gives the same numbers in any process.
@@ -21,7 +20,8 @@ Failures
 --------
 A point whose scene is invalid (for example a placement angle at which the vehicles overlap)
 or whose run fails gives a row with the message in ``error`` and empty result cells, plus a
-one-line warning on stderr. If every run fails, :class:`~recon.errors.ReconError` is raised
+one-line warning on stderr; so does a run whose worker process died twice, or that Ctrl-C
+stopped (the runs that finished are written). If every run fails, :class:`~recon.errors.ReconError` is raised
 with the first message and nothing is written. A name that does not exist in the scene, an
 unknown impact model and an unreadable scene file are errors before any run.
 """
@@ -32,18 +32,15 @@ import csv
 import io
 import itertools
 import json
-import math
 import os
 import sys
 import tempfile
 from collections.abc import Mapping, Sequence
-from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
-from concurrent.futures.process import BrokenProcessPool
 from pathlib import Path
-from typing import Any, TextIO
+from typing import Any
 
 from recon.errors import ReconError
-from recon.executors import pool_context
+from recon.executors import run_all
 from recon.scene.overrides import apply_overrides, read_document
 
 __all__ = ["run_sweep", "sweep_columns", "IMPACT_COLUMNS", "CSV_NAME", "PNG_NAME"]
@@ -145,8 +142,7 @@ def run_sweep(
              for k, (point, model) in enumerate(itertools.product(points, models))]
     n_workers = _workers(workers, len(tasks))
 
-    bar = _Progress(len(tasks), sys.stderr, enabled=progress)
-    rows = _execute(tasks, n_workers, bar)
+    rows = _execute(tasks, n_workers, progress)
     failed = [(k, r) for k, r in enumerate(rows) if r["error"] is not None]
     if len(failed) == len(rows):
         raise ReconError(f"sweep: every run failed; the first: {rows[0]['error']}")
@@ -203,34 +199,23 @@ def _workers(workers: int | None, n_tasks: int) -> int:
 # --------------------------------------------------------------------------- running
 
 
-def _execute(tasks: list[tuple], n_workers: int, bar: _Progress) -> list[dict]:
-    """Every task's row, in task order."""
-    rows: list[dict | None] = [None] * len(tasks)
-    bar.draw(0)
-    try:
-        if n_workers <= 1:
-            for task in tasks:
-                rows[task[0]] = _run_one(task)
-                bar.draw(task[0] + 1)
-        else:
-            with ProcessPoolExecutor(max_workers=n_workers, mp_context=pool_context()) as pool:
-                pending = {pool.submit(_run_one, task): task[0] for task in tasks}
-                try:
-                    done = 0
-                    while pending:
-                        finished, _ = wait(pending, return_when=FIRST_COMPLETED)
-                        for future in finished:
-                            rows[pending.pop(future)] = future.result()
-                            done += 1
-                        bar.draw(done)
-                except BaseException:
-                    pool.shutdown(wait=True, cancel_futures=True)
-                    raise
-    except BrokenProcessPool as exc:
-        raise ReconError(f"sweep: a worker process died ({exc or 'killed'})") from None
-    finally:
-        bar.close()
-    return rows  # type: ignore[return-value]
+def _execute(tasks: list[tuple], n_workers: int, progress: bool) -> list[dict]:
+    """Every task's row, in task order (:func:`recon.executors.run_all`: a process pool, or this
+    process for one worker). A run whose worker died twice, or that Ctrl-C stopped before it
+    finished, is a row with the reason in ``error``."""
+    results = run_all(_run_one, tasks, workers=n_workers, progress=progress, label="sweep runs")
+    rows = []
+    for task, result in zip(tasks, results):
+        if isinstance(result, dict):
+            rows.append(result)
+            continue
+        _, _, _, point, model, _, columns = task
+        row: dict[str, Any] = dict.fromkeys(columns)
+        row.update(point)
+        row["impact_model"] = model
+        row["error"] = "interrupted before it finished" if result is None else result.reason
+        rows.append(row)
+    return rows
 
 
 #: this process's parsed scene files: {(path, sha256): document}
@@ -352,28 +337,3 @@ def _umask() -> int:
     return mask
 
 
-class _Progress:
-    """``sweep [#####-----] 12/30 runs`` on one terminal line (nothing when not a terminal)."""
-
-    WIDTH = 30
-
-    def __init__(self, total: int, stream: TextIO, *, enabled: bool = True) -> None:
-        self.total = total
-        self.stream = stream
-        isatty = getattr(stream, "isatty", None)
-        self.enabled = bool(enabled and callable(isatty) and isatty())
-        self.drawn = False
-
-    def draw(self, done: int) -> None:
-        if not self.enabled:
-            return
-        filled = math.floor(self.WIDTH * done / self.total) if self.total else self.WIDTH
-        self.stream.write(f"\rsweep [{'#' * filled}{'-' * (self.WIDTH - filled)}] {done}/{self.total} runs")
-        self.stream.flush()
-        self.drawn = True
-
-    def close(self) -> None:
-        if self.enabled and self.drawn:
-            self.stream.write("\n")
-            self.stream.flush()
-            self.drawn = False

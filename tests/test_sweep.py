@@ -198,3 +198,24 @@ def test_sweep_figure_with_text_values_and_gaps():
     assert len(axes) == 4 and len(axes[0].get_lines()) == 2
     assert [t.get_text() for t in axes[0].get_xticklabels()] == ["unlocked", "locked"]
     assert axes[2].get_ylabel() == "post-impact yaw rate [deg/s]"
+
+
+def test_ctrl_c_writes_the_runs_that_finished(tmp_path, monkeypatch, capsys):
+    import recon.sweep as sweep
+
+    real = sweep._run_one
+
+    def stopped_at_the_third(task):
+        if task[0] == 2:
+            raise KeyboardInterrupt
+        return real(task)
+
+    monkeypatch.setattr(sweep, "_run_one", stopped_at_the_third)
+    rows = run_sweep(PAPER, {"placement.angle_deg": [120, 130, 140, 150]}, ["rigid"], tmp_path, workers=1,
+                     progress=False)
+    assert [r["error"] is None for r in rows] == [True, True, False, False]
+    assert all("interrupted" in r["error"] for r in rows[2:])
+    with open(tmp_path / "sweep.csv", newline="", encoding="utf-8") as handle:
+        table = list(csv.DictReader(handle))
+    assert len(table) == 4 and table[1]["v2.post_vx"] != "" and table[3]["v2.post_vx"] == ""
+    assert "interrupted: 2 of 4 sweep runs finished" in capsys.readouterr().err

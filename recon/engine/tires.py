@@ -27,7 +27,7 @@ class Clock:
 
 
 class TireDrive:
-    """A picklable ``velocity_func`` for one vehicle."""
+    """The ``velocity_func`` of one vehicle (a class, not a closure; it holds its body once attached)."""
 
     def __init__(self, wheels: WheelSet, clock: Clock, mu_at) -> None:  # type: ignore[no-untyped-def]
         self.wheels = wheels
