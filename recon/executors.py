@@ -17,6 +17,7 @@ running scheduler (``tcp://host:8786``), or a ``distributed.Client``/``LocalClus
 from __future__ import annotations
 
 import os
+import signal
 import sys
 import threading
 from collections.abc import Callable, Sequence
@@ -114,13 +115,19 @@ def pool_context() -> Any:
     return get_context(method)
 
 
+def _ignore_interrupt() -> None:
+    """In a worker: leave Ctrl-C to the parent, which stops the job and keeps what finished (a
+    worker's own KeyboardInterrupt would only print its traceback)."""
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+
 def _run_pool(fn: Callable, tasks: list, n: int, results: list, bar: _Progress) -> None:
     pending = list(range(len(tasks)))
     for attempt in range(2):
         if not pending:
             return
         lost: list[int] = []
-        with ProcessPoolExecutor(max_workers=n, mp_context=pool_context()) as pool:
+        with ProcessPoolExecutor(max_workers=n, mp_context=pool_context(), initializer=_ignore_interrupt) as pool:
             futures = {pool.submit(_safe, fn, tasks[k]): k for k in pending}
             try:
                 remaining = set(futures)

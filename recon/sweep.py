@@ -152,6 +152,7 @@ def run_sweep(
     png = io.BytesIO()
     figure.savefig(png, format="png", dpi=PNG_DPI)
     _write_outputs(Path(out_dir), {CSV_NAME: _csv_text(columns, rows).encode("utf-8"), PNG_NAME: png.getvalue()})
+    failed = [(k, r) for k, r in failed if r["error"] != INTERRUPTED]  # (Ctrl-C said so once)
     for k, row in failed[:MAX_WARNINGS]:
         where = ", ".join(f"{n}={_cell(row[n])}" for n in names + ["impact_model"])
         print(f"warning: sweep run {k + 1}/{len(rows)} ({where}) failed: {row['error']}", file=sys.stderr)
@@ -209,14 +210,40 @@ def _execute(tasks: list[tuple], n_workers: int, progress: bool) -> list[dict]:
         if isinstance(result, dict):
             rows.append(result)
             continue
-        _, _, _, point, model, _, columns = task
+        _, path, sha, point, model, _, columns = task
         row: dict[str, Any] = dict.fromkeys(columns)
         row.update(point)
-        row["impact_model"] = model
-        row["error"] = "interrupted before it finished" if result is None else result.reason
+        try:
+            row["impact_model"] = _model_name(apply_overrides(_document(path, sha), point, path), model)
+        except ReconError:
+            row["impact_model"] = model or "incremental"
+        row["error"] = INTERRUPTED if result is None else result.reason
         rows.append(row)
     return rows
 
+
+def _document(path: str, sha: str) -> dict:
+    """The scene file's document, read once per process (and checked against its sha256)."""
+    key = (path, sha)
+    if key not in _DOCUMENTS:
+        data, now = read_document(path)
+        if now != sha:
+            raise ReconError(f"{path}: file: changed while the sweep was running")
+        _DOCUMENTS.clear()
+        _DOCUMENTS[key] = data
+    return _DOCUMENTS[key]
+
+
+def _model_name(doc: Mapping[str, Any], model: str | None) -> str:
+    """The impact model a run uses: the one asked for, else the scene's (default incremental)."""
+    if model is not None:
+        return model
+    impact = doc.get("impact")
+    return impact.get("model", "incremental") if isinstance(impact, dict) else "incremental"
+
+
+#: the ``error`` of a run that Ctrl-C stopped before it finished
+INTERRUPTED = "interrupted before it finished"
 
 #: this process's parsed scene files: {(path, sha256): document}
 _DOCUMENTS: dict[tuple[str, str], dict] = {}
@@ -229,17 +256,8 @@ def _run_one(task: tuple) -> dict:
     row.update(point)
     row["impact_model"] = model
     try:
-        key = (path, sha)
-        if key not in _DOCUMENTS:
-            data, now = read_document(path)
-            if now != sha:
-                raise ReconError(f"{path}: file: changed while the sweep was running")
-            _DOCUMENTS.clear()
-            _DOCUMENTS[key] = data
-        doc = apply_overrides(_DOCUMENTS[key], point, path)
-        if model is None:
-            impact = doc.get("impact")
-            row["impact_model"] = impact.get("model", "incremental") if isinstance(impact, dict) else "incremental"
+        doc = apply_overrides(_document(path, sha), point, path)
+        row["impact_model"] = _model_name(doc, model)
         from recon.scene.toml_loader import scene_from_dict
         from recon.simulation import simulate
 

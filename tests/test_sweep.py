@@ -211,10 +211,11 @@ def test_ctrl_c_writes_the_runs_that_finished(tmp_path, monkeypatch, capsys):
         return real(task)
 
     monkeypatch.setattr(sweep, "_run_one", stopped_at_the_third)
-    rows = run_sweep(PAPER, {"placement.angle_deg": [120, 130, 140, 150]}, ["rigid"], tmp_path, workers=1,
-                     progress=False)
+    rows = run_sweep(PAPER, {"placement.angle_deg": [120, 130, 140, 150]}, None, tmp_path, workers=1,
+                     progress=False)  # no model named: the scene's, in the unfinished rows too
     assert [r["error"] is None for r in rows] == [True, True, False, False]
     assert all("interrupted" in r["error"] for r in rows[2:])
+    assert {r["impact_model"] for r in rows} == {"incremental"}
     with open(tmp_path / "sweep.csv", newline="", encoding="utf-8") as handle:
         table = list(csv.DictReader(handle))
     assert len(table) == 4 and table[1]["v2.post_vx"] != "" and table[3]["v2.post_vx"] == ""
