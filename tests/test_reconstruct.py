@@ -14,7 +14,6 @@ from recon.cli import main
 from recon.errors import SceneError
 from recon.executors import Failed, run_all
 from recon.reconstruct import Problem, evaluate, fit, montecarlo
-from recon.scene import scene_from_dict
 from scenes import ROOT
 
 CROSSING = ROOT / "scenes" / "fit_crossing.toml"

@@ -24,7 +24,7 @@ import pymunk
 import shapely
 
 from recon.errors import SimulationError
-from recon.geometry import as_outline, overlap_area
+from recon.geometry import as_outline
 from recon.impact.base import ImpactModel, Participant
 from recon.damage import jammed_wheels
 from recon.engine.tires import Clock, TireDrive

@@ -11,7 +11,7 @@ import math
 import numpy as np
 from matplotlib.axes import Axes
 from matplotlib.lines import Line2D
-from matplotlib.patches import FancyArrow, Polygon as PolygonPatch, Rectangle
+from matplotlib.patches import FancyArrow, Polygon as PolygonPatch
 
 from recon.render.data import (
     body_outline_at,

@@ -14,7 +14,7 @@ from pathlib import Path
 import numpy as np
 from matplotlib.figure import Figure
 
-from recon.render.data import outline_at, snapshot_times, state_at, vehicle_ids, world_outline
+from recon.render.data import outline_at, snapshot_times, vehicle_ids, world_outline
 from recon.render.draw import (
     draw_impact_frame,
     draw_north_arrow,

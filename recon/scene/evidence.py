@@ -24,7 +24,7 @@ Unknowns: ``"dotted.name" = [lo, hi]`` (uniform), ``{uniform = [lo, hi]}``,
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 

@@ -107,13 +107,24 @@ def _body_axes(up_axis: str, forward_axis: str) -> np.ndarray:
     return np.array([forward, np.cross(up, forward), up])
 
 
-def _read(path: Path) -> tuple[bytes, str]:
-    """The file's bytes and its type (extension), or a MeshError naming ``mesh``."""
+def _file_type(path: Path) -> str:
+    """The mesh file's type from its extension, or a MeshError naming ``mesh``."""
     file_type = path.suffix.lower().lstrip(".")
     if file_type not in FILE_TYPES:
         shown = path.suffix or "none"
         raise MeshError("mesh", f"unsupported file type ({shown}) of {str(path)!r}; expected "
                         + ", ".join("." + t for t in FILE_TYPES))
+    return file_type
+
+
+def read_mesh_file(path: str | PathLike[str]) -> bytes:
+    """The mesh file's content (checked: a supported type, not too large, readable), or a MeshError."""
+    return _read(Path(path))[0]
+
+
+def _read(path: Path) -> tuple[bytes, str]:
+    """The file's bytes and its type (extension), or a MeshError naming ``mesh``."""
+    file_type = _file_type(path)
     try:
         if path.stat().st_size > MAX_FILE_BYTES:
             raise MeshError("mesh", f"{str(path)!r} is larger than {MAX_FILE_BYTES // 2**20} MB")
@@ -164,10 +175,12 @@ def plan_vertices(
     units: str = "m",
     up_axis: str = "+z",
     forward_axis: str = "+x",
+    data: bytes | None = None,
 ) -> np.ndarray:
     """The mesh's triangle vertices in metres, in body-axis orientation (x forward, y left, z up).
 
-    Not yet translated: the origin is the mesh's own.
+    Not yet translated: the origin is the mesh's own. ``data`` is the file's content if already
+    read (``path`` then only names it and gives its type).
 
     Returns
     -------
@@ -177,7 +190,10 @@ def plan_vertices(
     _choice("mesh_units", units, tuple(UNITS))
     axes = _body_axes(up_axis, forward_axis)
     path = Path(path)
-    data, file_type = _read(path)
+    if data is None:
+        data, file_type = _read(path)
+    else:
+        file_type = _file_type(path)
     points = _triangle_vertices(data, file_type, str(path))
     return (points * UNITS[units]) @ axes.T
 
@@ -202,6 +218,7 @@ def mesh_footprint(
     cg: Sequence[float] | None = None,
     max_vertices: int = MAX_VERTICES,
     tolerance: float = SIMPLIFY_TOLERANCE,
+    data: bytes | None = None,
 ) -> tuple[Point, ...]:
     """The plan-view footprint of a mesh file, in body axes with the CG at the origin.
 
@@ -220,6 +237,9 @@ def mesh_footprint(
         At most this many vertices are returned.
     tolerance : float
         [m] Simplification tolerance.
+    data : bytes, optional
+        The file's content if already read (:func:`read_mesh_file`), so that what is hashed is
+        what is parsed.
 
     Returns
     -------
@@ -241,7 +261,7 @@ def mesh_footprint(
     """
     if cg is not None and (len(cg) != 2 or not np.all(np.isfinite(np.asarray(cg, dtype=float)))):
         raise MeshError("mesh_cg", f"must be [x, y], two finite numbers, got {cg!r}")
-    points = plan_vertices(path, units=units, up_axis=up_axis, forward_axis=forward_axis)
+    points = plan_vertices(path, units=units, up_axis=up_axis, forward_axis=forward_axis, data=data)
     hull = MultiPoint(points[:, :2]).convex_hull
     if not isinstance(hull, Polygon) or hull.area < MIN_AREA:
         raise MeshError(

@@ -32,7 +32,7 @@ from shapely.validation import explain_validity
 from recon.errors import SceneError
 from recon.scene import placement as geo
 from recon.scene.evidence import read_evidence, read_unknowns
-from recon.scene.mesh import MeshError, mesh_footprint
+from recon.scene.mesh import MeshError, mesh_footprint, read_mesh_file
 from recon.scene.model import (
     IMPACT_DEFAULTS,
     WHEELS,
@@ -471,7 +471,7 @@ def _obstacle_points(t: _Table, key: str, minimum: int) -> list[Point]:
 
 def _check_obstacles(path: str, vehicles: Sequence[VehicleSpec], obstacles: Sequence[Obstacle]) -> None:
     """Obstacle ids unique among all ids; no vehicle inside an obstacle at t = 0."""
-    ids = {v.id: f"vehicles" for v in vehicles}
+    ids = {v.id: "vehicles" for v in vehicles}
     for i, o in enumerate(obstacles):
         if o.id in ids:
             raise SceneError(path, f"obstacles[{i}].id", f"duplicate id {o.id!r} (also in {ids[o.id]})")
@@ -679,12 +679,14 @@ def _read_mesh(t: _Table) -> tuple[tuple[Point, ...], dict[str, str]]:
     path = Path(t.path).parent / t.string("mesh")
     units = t.string("mesh_units", "m")
     try:
+        data = read_mesh_file(path)  # read once: the digest is of the bytes the footprint comes from
         outline = mesh_footprint(
             path,
             units=units,
             up_axis=t.string("mesh_up_axis", "+z"),
             forward_axis=t.string("mesh_forward_axis", "+x"),
             cg=t.point("mesh_cg", None, abs_le=MAX_LENGTH),
+            data=data,
         )
     except MeshError as err:
         raise t.error(err.field, err.reason) from None
@@ -692,11 +694,7 @@ def _read_mesh(t: _Table) -> tuple[tuple[Point, ...], dict[str, str]]:
     if not max(xmax - xmin, ymax - ymin) <= MAX_LENGTH:
         raise t.error("mesh", f"its footprint is {xmax - xmin:g} x {ymax - ymin:g} m, more than "
                       f"{_limit(MAX_LENGTH)} m: check mesh_units (now {units!r})")
-    try:
-        digest = hashlib.sha256(path.read_bytes()).hexdigest()
-    except OSError as err:  # read a moment ago: gone or changed since
-        raise t.error("mesh", f"{str(path)!r} cannot be read ({err.strerror or type(err).__name__})") from None
-    return outline, {t.string("mesh"): digest}
+    return outline, {t.string("mesh"): hashlib.sha256(data).hexdigest()}
 
 
 def _read_size(t: _Table, key: str, mesh_outline: tuple[Point, ...]) -> float:
