@@ -1,9 +1,11 @@
 """Speed of the impact solve on the paper's Table 1 scene, and what the pymunk glue costs.
 
-For dt = 5, 1 and 0.5 ms: the time per impact step through ``recon.simulate`` (pymunk engine)
-and through the pure functions alone (``recon.impact.reference.solve_impact``), best of
-``--repeat`` rounds (engine and pure in turn in each), and their ratio. Then the post-impact velocities at several interface
-resolutions, to show that the geometry is not coarsened until the answer moves.
+For dt = 5, 1 and 0.5 ms: the time per impact step through the pymunk engine (``World.step``,
+the vehicles without wheels, as in the pure solve) and through the pure functions alone
+(``recon.impact.reference.solve_impact``), best of ``--repeat`` rounds (engine and pure in turn
+in each), and their ratio; and a whole ``recon.simulate`` to the end of the impact (wheels and
+all). Then the post-impact velocities at several interface resolutions, to show that the
+geometry is not coarsened until the answer moves.
 
     python tools/bench_impact.py [--repeat 10]
 """
@@ -13,6 +15,7 @@ from __future__ import annotations
 import argparse
 import math
 import time
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -20,7 +23,6 @@ import numpy as np
 import recon
 from recon.engine.world import World
 from recon.impact import IncrementalImpact, Participant, crush
-from recon.tires import get_tire_model
 from recon.impact.reference import solve_impact
 
 PAPER = Path(__file__).resolve().parents[1] / "scenes" / "paper_table1.toml"
@@ -51,16 +53,21 @@ def best_of_both(engine, pure, repeat: int) -> tuple[float, float]:
 
 
 class EngineRun:
-    """The impact's steps through ``World.step``: pymunk bodies, collision handler, impulses."""
+    """The impact's steps through ``World.step``: pymunk bodies, collision handler, impulses.
+
+    The vehicles go without their wheels, as in the pure solve: the same solve, so that the
+    difference is the glue (with wheels, the tire forces that act once compression is over
+    would be counted as glue).
+    """
 
     def __init__(self, scene: recon.Scene, dt: float, steps: int) -> None:
         self.scene, self.dt, self.steps = scene, dt, steps
-        self.tires = {v.id: get_tire_model(v.chassis.tire_model) for v in scene.vehicles if v.chassis is not None}
 
     def build(self) -> World:
         s = self.scene
-        return World(list(s.vehicles), IncrementalImpact(mu=s.impact.mu, interface_points=s.impact.interface_points),
-                     s.impact.max_duration, s.road, self.tires)
+        free = [replace(v, chassis=None, after_impact=None) for v in s.vehicles]
+        return World(free, IncrementalImpact(mu=s.impact.mu, interface_points=s.impact.interface_points),
+                     s.impact.max_duration, s.road, {})
 
     def __call__(self, world: World) -> None:
         for _ in range(self.steps + 1):  # the impact's steps and the one that finds the separation
@@ -73,7 +80,7 @@ def main() -> None:
     args = ap.parse_args()
     scene = recon.load_scene(PAPER)
     print(f"paper scene, incremental model, best of {args.repeat}")
-    print("engine: the impact's steps through World.step (pymunk bodies, collision handler, impulses);")
+    print("engine: the impact's steps through World.step (pymunk bodies, collision handler, impulses; no wheels);")
     print("pure: the same steps through recon.impact.reference.solve_impact (no pymunk)")
     print(f"{'dt [ms]':>8} {'steps':>6} {'engine [ms]':>12} {'us/step':>8} {'pure [ms]':>10} {'us/step':>8} "
           f"{'engine/pure':>12} {'simulate [ms]':>14}")
