@@ -15,7 +15,7 @@ import numpy as np
 import shapely
 from shapely.geometry import Polygon
 
-from recon.geometry_kernels import drop_degenerate_vertices, rigid_transform
+from recon.geometry_kernels import drop_degenerate_vertices, rigid_transform, ring_signed_area
 
 __all__ = [
     "rotation",
@@ -26,8 +26,6 @@ __all__ = [
     "outline_polygon",
     "polygonal_parts",
     "signed_area",
-    "polygon_centroid",
-    "polygon_centroid_xy",
     "overlap_area",
     "remove_degenerate_vertices",
 ]
@@ -64,39 +62,9 @@ def relative_transform(points_b: np.ndarray, pose_a: tuple, pose_b: tuple) -> np
 
 
 def signed_area(ring: np.ndarray) -> float:
-    """Shoelace signed area of an unclosed ring [m^2]; positive when counter-clockwise."""
-    x, y = ring[:, 0], ring[:, 1]
-    (x0, y0), (xl, yl) = ring[0].tolist(), ring[-1].tolist()
-    return 0.5 * (float(x[:-1] @ y[1:]) - float(x[1:] @ y[:-1]) + xl * y0 - x0 * yl)
-
-
-def _next(ring: np.ndarray) -> np.ndarray:
-    """``ring`` shifted by one vertex (vertex i+1 at row i), cheaper than ``np.roll``."""
-    return np.concatenate((ring[1:], ring[:1]))
-
-
-def polygon_centroid(ring: np.ndarray) -> np.ndarray:
-    """Area centroid of an unclosed simple ring (either orientation)."""
-    c = polygon_centroid_xy(ring)
-    return ring.mean(axis=0) if c is None else np.array(c)
-
-
-def polygon_centroid_xy(ring: np.ndarray) -> tuple[float, float] | None:
-    """:func:`polygon_centroid` as two floats, or None for a ring without area."""
-    nxt = _next(ring)
-    x, y, xn, yn = ring[:, 0], ring[:, 1], nxt[:, 0], nxt[:, 1]
-    # the three sums in one reduction: each row of a C-ordered (3, n) array is summed
-    # pairwise, exactly like a 1-D ``sum``
-    terms = np.empty((3, len(ring)))
-    cross = np.subtract(x * yn, xn * y, out=terms[0])
-    np.multiply(x + xn, cross, out=terms[1])
-    np.multiply(y + yn, cross, out=terms[2])
-    s, sx, sy = terms.sum(axis=1).tolist()
-    a = 0.5 * s
-    if abs(a) < 1e-300:
-        return None
-    a6 = 6.0 * a
-    return sx / a6, sy / a6
+    """Shoelace signed area of an unclosed ring [m^2]; positive when counter-clockwise
+    (:func:`recon.geometry_kernels.ring_signed_area` on any ``(n, 2)`` sequence)."""
+    return ring_signed_area(np.ascontiguousarray(ring, dtype=np.float64))
 
 
 def as_outline(points: Sequence[Sequence[float]]) -> np.ndarray:

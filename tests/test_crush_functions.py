@@ -10,8 +10,8 @@ import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
+from shapely import Polygon
 
-from recon.geometry import signed_area
 from recon.impact import crush
 from recon.impact.rigid import classical_impulse
 
@@ -44,8 +44,9 @@ def test_interface_divides_the_region_in_the_ratio_of_eq_9(share):
     alpha = np.array([[0.0, 0.0], [0.3, 0.2], [0.8, 0.25], [1.0, 0.0]])
     beta = np.array([[0.0, 0.0], [0.5, -0.05], [1.0, 0.0]])
     inter, w = crush.interface_line(alpha, beta, share, 16)
-    a1 = abs(signed_area(np.vstack((alpha, inter[-2:0:-1]))))
-    total = abs(signed_area(np.vstack((alpha, beta[-2:0:-1]))))
+    # areas by GEOS, not by the shoelace the interface solve uses
+    a1 = Polygon(np.vstack((alpha, inter[-2:0:-1]))).area
+    total = Polygon(np.vstack((alpha, beta[-2:0:-1]))).area
     assert a1 == pytest.approx(share * total, rel=1e-9)
     assert np.allclose(inter[0], alpha[0]) and np.allclose(inter[-1], alpha[-1])
 
@@ -79,7 +80,7 @@ def test_splice_cuts_off_exactly_the_crushed_part():
     a = rect(-2.0, -0.75, 2.0, 0.75)
     inter = np.array([[1.9, -0.75], [1.95, -0.75], [1.95, 0.75], [1.9, 0.75]])  # P -> Q
     new, n_kept = crush.splice_outline(a, inter[-1], inter[0], inter)
-    assert signed_area(new) == pytest.approx(signed_area(a) - 0.05 * 1.5, rel=1e-12)
+    assert Polygon(new).area == pytest.approx(Polygon(a).area - 0.05 * 1.5, rel=1e-12)
     assert new[:, 0].max() == pytest.approx(1.95)
     assert n_kept >= 2
 

@@ -178,6 +178,27 @@ def _nearest_on_chain(px: float, py: float, chain: np.ndarray, s: np.ndarray) ->
 
 
 @jit
+def _lines_from(own: np.ndarray, s_own: np.ndarray, other: np.ndarray, s_other: np.ndarray, even: np.ndarray,
+                own_pts: np.ndarray, own_par: np.ndarray, other_pts: np.ndarray, other_par: np.ndarray,
+                r: int) -> int:
+    """Transverse lines from each vertex of ``own`` and each ``even`` arc parameter on it to the
+    nearest point of ``other``, written into rows ``r, r + 1, ...`` of the end-point arrays
+    (points and arc parameters, ``own``'s end and ``other``'s); returns the next free row."""
+    n = own.shape[0]
+    for i in range(n + even.shape[0]):
+        if i < n:
+            px, py, ps = own[i, 0], own[i, 1], s_own[i]
+        else:
+            ps = even[i - n]
+            px, py = _interp(ps, s_own, own)
+        fx, fy, fs = _nearest_on_chain(px, py, other, s_other)
+        own_pts[r, 0], own_pts[r, 1], own_par[r] = px, py, ps
+        other_pts[r, 0], other_pts[r, 1], other_par[r] = fx, fy, fs
+        r += 1
+    return r
+
+
+@jit
 def transverse_lines(alpha: np.ndarray, beta: np.ndarray, even: np.ndarray,
                      tolerance: float) -> tuple[np.ndarray, np.ndarray]:
     """End points on ``alpha`` and on ``beta`` of the transverse lines, ordered from P to Q.
@@ -194,27 +215,9 @@ def transverse_lines(alpha: np.ndarray, beta: np.ndarray, even: np.ndarray,
     b_pts = np.empty((n_all, 2))
     a_s = np.empty(n_all)
     b_s = np.empty(n_all)
-    r = 0
-    for i in range(na + ne):  # lines from alpha's own points: its vertices, then the even points
-        if i < na:
-            px, py, ps = alpha[i, 0], alpha[i, 1], s_alpha[i]
-        else:
-            ps = even[i - na]
-            px, py = _interp(ps, s_alpha, alpha)
-        fx, fy, fs = _nearest_on_chain(px, py, beta, s_beta)
-        a_pts[r, 0], a_pts[r, 1], a_s[r] = px, py, ps
-        b_pts[r, 0], b_pts[r, 1], b_s[r] = fx, fy, fs
-        r += 1
-    for i in range(nb + ne):  # ... then from beta's
-        if i < nb:
-            px, py, ps = beta[i, 0], beta[i, 1], s_beta[i]
-        else:
-            ps = even[i - nb]
-            px, py = _interp(ps, s_beta, beta)
-        fx, fy, fs = _nearest_on_chain(px, py, alpha, s_alpha)
-        a_pts[r, 0], a_pts[r, 1], a_s[r] = fx, fy, fs
-        b_pts[r, 0], b_pts[r, 1], b_s[r] = px, py, ps
-        r += 1
+    # lines from alpha's own points (its vertices, then the even points) onto beta, then beta's onto alpha
+    r = _lines_from(alpha, s_alpha, beta, s_beta, even, a_pts, a_s, b_pts, b_s, 0)
+    _lines_from(beta, s_beta, alpha, s_alpha, even, b_pts, b_s, a_pts, a_s, r)
     # stable order by (a_s + b_s, b_s): insertion sort, a few dozen lines
     order = np.arange(n_all)
     key = a_s + b_s

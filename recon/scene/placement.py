@@ -26,6 +26,8 @@ from collections.abc import Sequence
 import numpy as np
 from shapely import Polygon
 
+from recon import geometry
+
 __all__ = [
     "CORNERS",
     "SIDES",
@@ -732,9 +734,7 @@ def signed_area(outline: Sequence[Sequence[float]]) -> float:
     >>> signed_area([(0, 0), (0, 1), (1, 1), (1, 0)])
     -1.0
     """
-    pts = np.asarray(outline, dtype=float)
-    x, y = pts[:, 0], pts[:, 1]
-    return float(0.5 * (np.dot(x, np.roll(y, -1)) - np.dot(np.roll(x, -1), y)))
+    return float(geometry.signed_area(outline))
 
 
 def overlap_area(world_a: Sequence[Sequence[float]], world_b: Sequence[Sequence[float]]) -> float:

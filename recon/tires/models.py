@@ -54,8 +54,21 @@ class _Params:
                 raise TireParameterError(f"tire parameter '{key}' must be >= 0, got {value!r}")
         return cls(**{k: float(v) for k, v in params.items()})  # type: ignore[call-arg]
 
-    def _stiffness(self, coefficient: float, absolute: float, load: float) -> float:
-        return absolute if absolute > 0.0 else coefficient * load
+
+@dataclass(frozen=True)
+class _SlipStiffness(_Params):
+    """The stiffness parameters the slip-based models share, per unit load or absolute."""
+
+    cornering_coefficient: float = 16.0  #: [1/rad] C_alpha / Fz
+    longitudinal_coefficient: float = 20.0  #: [-] C_x / Fz
+    cornering_stiffness: float = 0.0  #: [N/rad] absolute C_alpha (overrides the coefficient if > 0)
+    longitudinal_stiffness: float = 0.0  #: [N] absolute C_x (overrides the coefficient if > 0)
+
+    def stiffnesses(self, load: float) -> tuple[float, float]:
+        """``(C_x [N], C_alpha [N/rad])`` at this wheel load [N]."""
+        cx = self.longitudinal_stiffness if self.longitudinal_stiffness > 0.0 else self.longitudinal_coefficient * load
+        ca = self.cornering_stiffness if self.cornering_stiffness > 0.0 else self.cornering_coefficient * load
+        return cx, ca
 
 
 @dataclass(frozen=True)
@@ -76,7 +89,7 @@ class CoulombTire(_Params):
 
 
 @dataclass(frozen=True)
-class LinearTire(_Params):
+class LinearTire(_SlipStiffness):
     """Linear in slip, capped at ``mu Fz`` (the common reconstruction default).
 
     ``F = -(C_x s_x, C_a s_y)``, scaled down to ``mu Fz`` when longer. Defaults: cornering
@@ -84,17 +97,12 @@ class LinearTire(_Params):
     car tires.
     """
 
-    cornering_coefficient: float = 16.0  #: [1/rad] C_alpha / Fz
-    longitudinal_coefficient: float = 20.0  #: [-] C_x / Fz
-    cornering_stiffness: float = 0.0  #: [N/rad] absolute C_alpha (overrides the coefficient if > 0)
-    longitudinal_stiffness: float = 0.0  #: [N] absolute C_x (overrides the coefficient if > 0)
     name = "linear"
 
     def force(self, slip_angle: float, slip_ratio: float, normal_load: float, mu: float) -> TireForce:
         """Linear force in the combined slip, saturated on the friction circle."""
         sx, sy, _ = _slip_terms(slip_angle, slip_ratio)
-        cx = self.longitudinal_stiffness or self.longitudinal_coefficient * normal_load
-        ca = self.cornering_stiffness or self.cornering_coefficient * normal_load
+        cx, ca = self.stiffnesses(normal_load)
         fx, fy = cx * sx, ca * sy
         magnitude = math.hypot(fx, fy)
         limit = mu * normal_load
@@ -105,24 +113,19 @@ class LinearTire(_Params):
 
 
 @dataclass(frozen=True)
-class FialaTire(_Params):
+class FialaTire(_SlipStiffness):
     """Fiala's brush model with a parabolic pressure distribution, combined slip.
 
     With ``z = |C s| / (3 mu Fz)``: ``F = mu Fz (3 z - 3 z^2 + z^3)`` for ``z < 1`` and ``mu Fz``
     beyond (full sliding), against the slip. Smooth (zero slope) at the saturation point.
     """
 
-    cornering_coefficient: float = 16.0  #: [1/rad]
-    longitudinal_coefficient: float = 20.0  #: [-]
-    cornering_stiffness: float = 0.0  #: [N/rad]
-    longitudinal_stiffness: float = 0.0  #: [N]
     name = "fiala"
 
     def force(self, slip_angle: float, slip_ratio: float, normal_load: float, mu: float) -> TireForce:
         """Brush-model force."""
         sx, sy, rolling = _slip_terms(slip_angle, slip_ratio)
-        cx = self._stiffness(self.longitudinal_coefficient, self.longitudinal_stiffness, normal_load)
-        ca = self._stiffness(self.cornering_coefficient, self.cornering_stiffness, normal_load)
+        cx, ca = self.stiffnesses(normal_load)
         if rolling <= 1e-9:  # locked: full sliding
             return _against(sx, sy, mu * normal_load)
         fx, fy = cx * sx / rolling, ca * sy / rolling  # theoretical slip times stiffness
@@ -135,7 +138,7 @@ class FialaTire(_Params):
 
 
 @dataclass(frozen=True)
-class DugoffTire(_Params):
+class DugoffTire(_SlipStiffness):
     """Dugoff's combined-slip model.
 
     ``lambda = mu Fz (1 - s) / (2 sqrt((C_x s)^2 + (C_a tan a)^2))`` with ``s = -slip_ratio``;
@@ -143,17 +146,12 @@ class DugoffTire(_Params):
     Written without the ``1 / (1 - s)`` singularity, so a locked wheel slides at ``mu Fz``.
     """
 
-    cornering_coefficient: float = 16.0  #: [1/rad]
-    longitudinal_coefficient: float = 20.0  #: [-]
-    cornering_stiffness: float = 0.0  #: [N/rad]
-    longitudinal_stiffness: float = 0.0  #: [N]
     name = "dugoff"
 
     def force(self, slip_angle: float, slip_ratio: float, normal_load: float, mu: float) -> TireForce:
         """Dugoff force."""
         s, tan_a, rolling = _slip_terms(slip_angle, slip_ratio)
-        cx = self._stiffness(self.longitudinal_coefficient, self.longitudinal_stiffness, normal_load)
-        ca = self._stiffness(self.cornering_coefficient, self.cornering_stiffness, normal_load)
+        cx, ca = self.stiffnesses(normal_load)
         fx, fy = cx * s, ca * tan_a
         r = math.hypot(fx, fy)
         limit = mu * normal_load
