@@ -10,7 +10,7 @@ from recon.geometry import outline_polygon, polygonal_parts, relative_transform,
 from recon.geometry_kernels import clean_ring
 from recon.impact.base import Participant
 
-__all__ = ["MIN_OVERLAP_AREA", "overlap_rings", "overlap_geometry", "a_to_world", "a_to_b"]
+__all__ = ["MIN_OVERLAP_AREA", "overlap_rings", "a_to_world", "a_to_b"]
 
 #: [m^2] overlaps smaller than this are rounding, not crush (1 mm x 0.1 mm)
 MIN_OVERLAP_AREA = 1e-7
@@ -18,20 +18,12 @@ MIN_OVERLAP_AREA = 1e-7
 DEGENERATE_SINE = 1e-9
 
 
-def overlap_rings(a: Participant, b: Participant) -> tuple[np.ndarray, list[np.ndarray]]:
+def overlap_rings(a: Participant, b: Participant, polygon_a: shapely.Polygon | None = None,
+                  ) -> tuple[np.ndarray, list[np.ndarray]]:
     """B's outline in A's body axes, and the counter-clockwise rings of the overlap polygons.
 
     Touching outlines (a line or a point in common) give no ring. Invalid input is repaired
     with ``make_valid`` and the overlay repeated with snap rounding, never silently wrong.
-    """
-    b_in_a, rings, _, _ = overlap_geometry(a, b)
-    return b_in_a, rings
-
-
-def overlap_geometry(a: Participant, b: Participant, polygon_a: shapely.Polygon | None = None,
-                     ) -> tuple[np.ndarray, list[np.ndarray], shapely.Polygon, shapely.Polygon]:
-    """:func:`overlap_rings`, and the two outlines' polygons in A's body axes that it used.
-
     ``polygon_a`` is A's outline as a polygon if already built (A's outline is in its own body
     axes, so its polygon only changes when the outline is cut).
     """
@@ -48,7 +40,7 @@ def overlap_geometry(a: Participant, b: Participant, polygon_a: shapely.Polygon 
     if len(parts) > 1:
         parts.sort(key=lambda p: (-p.area, p.centroid.x, p.centroid.y))
     rings = [clean_ring(shapely.get_coordinates(p.exterior), DEGENERATE_SINE) for p in parts]
-    return b_in_a, [r for r in rings if len(r) >= 3], pa, pb
+    return b_in_a, [r for r in rings if len(r) >= 3]
 
 
 def _valid(p: shapely.Polygon) -> shapely.Geometry:

@@ -23,7 +23,7 @@ from recon.geometry import as_outline, outline_polygon, polygonal_parts, rotatio
 from recon.geometry_kernels import is_simple_ring, ring_signed_area
 from recon.impact import crush
 from recon.impact.base import ImpactStep, Participant
-from recon.impact.contact import a_to_b, overlap_geometry
+from recon.impact.contact import a_to_b, overlap_rings
 
 __all__ = ["IncrementalImpact", "IncrementalState"]
 
@@ -51,11 +51,11 @@ class _Shape:
 
     __slots__ = ("outline", "key", "area", "polygon")
 
-    def __init__(self, outline: np.ndarray, area: float | None = None, polygon: shapely.Polygon | None = None):
+    def __init__(self, outline: np.ndarray) -> None:
         self.outline = outline
         self.key = outline.tobytes()  # the cache holds only while the array is unchanged
-        self.area = ring_signed_area(np.ascontiguousarray(outline, dtype=np.float64)) if area is None else area
-        self.polygon = polygon
+        self.area = ring_signed_area(np.ascontiguousarray(outline, dtype=np.float64))
+        self.polygon: shapely.Polygon | None = None
 
     def get_polygon(self) -> shapely.Polygon:
         if self.polygon is None:
@@ -108,7 +108,7 @@ class IncrementalImpact:
         """One time step of procedure 2.6."""
         shape_a = _outline_shape(state, "a", a.outline)
         shape_b = _outline_shape(state, "b", b.outline)
-        b_in_a, rings, _, _ = overlap_geometry(a, b, shape_a.get_polygon())
+        b_in_a, rings = overlap_rings(a, b, shape_a.get_polygon())
         if not rings:  # Eq. (10): no new crushed area -> the impact ends
             return ImpactStep(contact=False, finished=True, impulse=np.zeros(2))
         share_a = crush.crush_share(a.stiffness, b.stiffness)
@@ -135,12 +135,11 @@ class IncrementalImpact:
         j_t, j_n = crush.contact_impulse(float(g @ t), g_n, w_tt, w_tn, w_nn, normal_force * dt, self.mu)
 
         # a rigid B (an obstacle without stiffness) keeps its outline, and so does a rigid A
-        (outline_a, poly_new_a), (outline_b, poly_new_b) = self._cut(state, a, b, split, shape_a, shape_b,
-                                                                     share_a > 0.0, share_a < 1.0)
+        outline_a, outline_b = self._cut(state, a, b, split, shape_a, shape_b, share_a > 0.0, share_a < 1.0)
         # the crush each vehicle reports is the area its outline lost: Eq. (9)'s split plus what
         # thinning the outline moved (so that crushed_area always matches outline_final)
-        new_a = shape_a if outline_a is a.outline else _Shape(outline_a, polygon=poly_new_a)
-        new_b = shape_b if outline_b is b.outline else _Shape(outline_b, polygon=poly_new_b)
+        new_a = shape_a if outline_a is a.outline else _Shape(outline_a)
+        new_b = shape_b if outline_b is b.outline else _Shape(outline_b)
         state.shapes["a"], state.shapes["b"] = new_a, new_b
         lost_a = abs(shape_a.area) - abs(new_a.area)
         lost_b = abs(shape_b.area) - abs(new_b.area)
@@ -161,11 +160,12 @@ class IncrementalImpact:
         )
 
     def _cut(self, state: IncrementalState, a: Participant, b: Participant, split: crush.CrushSplit,
-             shape_a: _Shape, shape_b: _Shape, cut_a: bool = True, cut_b: bool = True) -> tuple[tuple, tuple]:
+             shape_a: _Shape, shape_b: _Shape, cut_a: bool = True, cut_b: bool = True,
+             ) -> tuple[np.ndarray, np.ndarray]:
         """Cut each vehicle's crushed part off its outline (body axes); ``cut_a``/``cut_b`` false
         leaves that outline as it is (a rigid body).
 
-        Returns ``(outline, polygon or None)`` for A and for B.
+        Returns the new outlines of A and B (the given arrays where nothing was cut).
         """
         new_a, new_b = a.outline, b.outline
         kept_a = kept_b = 0
@@ -176,29 +176,29 @@ class IncrementalImpact:
                 inter_b = a_to_b(inter, a, b)
                 new_b, kept_b = crush.splice_outline(new_b, inter_b[0], inter_b[-1], inter_b[::-1])
         tol = max(self.kept_tolerance * min(split.tolerances), crush.MIN_KEPT_TOLERANCE)
-        out_a = out_b = None
+        out_a, out_b = a.outline, b.outline
         if cut_a:
             out_a = self._checked(new_a, kept_a, tol, shape_a, lambda: split.regions_1, split.area_1, state, a.id)
         if cut_b:
             out_b = self._checked(new_b, kept_b, tol, shape_b, lambda: [a_to_b(r, a, b) for r in split.regions_2],
                                   split.area_2, state, b.id)
-        return out_a or (a.outline, shape_a.polygon), out_b or (b.outline, shape_b.polygon)
+        return out_a, out_b
 
     @staticmethod
     def _checked(new: np.ndarray, n_kept: int, tol: float, old: _Shape, regions: Callable[[], list],
-                 crushed: float, state: IncrementalState, who: str) -> tuple[np.ndarray, shapely.Polygon | None]:
+                 crushed: float, state: IncrementalState, who: str) -> np.ndarray:
         """The spliced outline if it is a simple ring that lost exactly ``crushed``, else a shapely cut.
 
         The kept boundary of a good splice is then simplified at ``tol`` [m] if the result is
         still simple. ``regions()`` gives the crushed parts (body axes) for the shapely fallback.
-        Returns the outline and its polygon if one was built (None: built when needed).
+        ``old``'s own outline when the cut leaves nothing.
         """
         expect = abs(old.area) - crushed
         if len(new) >= 3 and is_simple_ring(new) and abs(abs(ring_signed_area(new)) - expect) <= 1e-9 + 1e-6 * crushed:
             simple = crush.simplify_kept(new, n_kept, tol)
             if 3 <= len(simple) < len(new) and is_simple_ring(simple):
-                return simple, None
-            return new, None
+                return simple
+            return new
         state.repairs.append(who)
         cut = old.get_polygon()
         for r in regions():
@@ -206,10 +206,10 @@ class IncrementalImpact:
                 cut = cut.difference(shapely.make_valid(outline_polygon(r)))
         parts = polygonal_parts(cut)
         if not parts:
-            return old.outline, old.polygon
+            return old.outline
         out = as_outline(np.asarray(orient(max(parts, key=lambda g: g.area), 1.0).exterior.coords))
         if len(out) > MAX_OUTLINE_VERTICES:
             simple = outline_polygon(out).simplify(SIMPLIFY_TOLERANCE, preserve_topology=True)
             if simple.geom_type == "Polygon" and simple.is_valid:
                 out = as_outline(np.asarray(simple.exterior.coords))
-        return out, None
+        return out

@@ -395,11 +395,7 @@ def _read_road(doc: _Table) -> Road:
         zt.check_keys(_ZONE_KEYS)
         if not zt.has("polygon"):
             raise zt.error("polygon", "missing required key")
-        poly_raw = z["polygon"]
-        if not isinstance(poly_raw, list) or len(poly_raw) < 3:
-            raise zt.error("polygon", "must be an array of at least 3 [x, y] points")
-        points = [_check_point(doc.path, f"{zt.field('polygon')}[{j}]", p, abs_le=MAX_COORDINATE)
-                  for j, p in enumerate(poly_raw)]
+        points = _points(zt, "polygon", 3)
         polygon = Polygon(points)
         if not polygon.is_valid or polygon.area <= 0.0:
             raise zt.error("polygon", f"must be a simple polygon with an area ({explain_validity(polygon)})")
@@ -436,7 +432,7 @@ def _read_obstacles(doc: _Table) -> tuple[Obstacle, ...]:
             raise t.error(None, "give exactly one geometry: polygon, center and radius, or polyline and thickness"
                           + (f" (got {', '.join(given)})" if given else ""))
         if given[0] == "polygon":
-            points = _obstacle_points(t, "polygon", 3)
+            points = _points(t, "polygon", 3)
             polygon = Polygon(points)
         elif given[0] == "center":
             cx, cy = t.point("center", abs_le=MAX_COORDINATE)
@@ -444,7 +440,7 @@ def _read_obstacles(doc: _Table) -> tuple[Obstacle, ...]:
             angles = [2.0 * math.pi * k / POLE_SEGMENTS for k in range(POLE_SEGMENTS)]
             polygon = Polygon([(cx + radius * math.cos(a), cy + radius * math.sin(a)) for a in angles])
         else:
-            points = _obstacle_points(t, "polyline", 2)
+            points = _points(t, "polyline", 2)
             thickness = t.number("thickness", gt=0.0, le=MAX_LENGTH)
             polygon = LineString(points).buffer(0.5 * thickness, cap_style="flat", join_style="mitre")
             if polygon.geom_type != "Polygon":
@@ -462,7 +458,8 @@ def _read_obstacles(doc: _Table) -> tuple[Obstacle, ...]:
     return tuple(out)
 
 
-def _obstacle_points(t: _Table, key: str, minimum: int) -> list[Point]:
+def _points(t: _Table, key: str, minimum: int) -> list[Point]:
+    """``t[key]``: an array of at least ``minimum`` global [x, y] points."""
     raw = t.data[key]
     if not isinstance(raw, list) or len(raw) < minimum:
         raise t.error(key, f"must be an array of at least {minimum} [x, y] points")
