@@ -59,7 +59,11 @@ def test_without_a_writable_cache_the_kernels_compile_in_memory():
 
 
 def test_load_kernels_loads_every_kernel_an_impact_uses():
-    from recon.compiled import _entry_points, load_kernels
-
-    load_kernels()
-    assert all(kernel.signatures for kernel in _entry_points())  # each compiled for its arguments
+    # in a fresh interpreter: in this one, other tests have run the kernels already
+    script = ("from recon.compiled import _entry_points, load_kernels\n"
+              "assert not any(k.signatures for k in _entry_points())\n"
+              "load_kernels()\n"
+              "print([k.__name__ for k in _entry_points() if not k.signatures])\n")
+    out = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=300)
+    assert out.returncode == 0, out.stderr[-2000:]
+    assert out.stdout.strip() == "[]"
