@@ -27,7 +27,7 @@ from recon.errors import SimulationError
 from recon.geometry import as_outline
 from recon.impact.base import ImpactModel, Participant
 from recon.damage import jammed_wheels
-from recon.engine.tires import Clock, TireDrive
+from recon.engine.tires import Clock, TireDrive, TirePhase, compiled_tire
 from recon.road import RoadFriction
 from recon.scene.model import Obstacle, Road, VehicleSpec
 from recon.thinning import MAX_KEPT_FRAMES, MAX_PATH_POINTS, Thinned
@@ -145,6 +145,9 @@ class World:
         self.space = pymunk.Space()
         self.space.gravity = (0.0, 0.0)
         self.space.damping = 1.0
+        #: the built-in tire models' forces, all vehicles in one compiled call per step; a model
+        #: from another package is its vehicle's velocity_func instead (the Python seam)
+        self.tire_phase = TirePhase(self.space, friction, self.clock)
         self.bodies: list[pymunk.Body] = []
         self.outlines: list[np.ndarray] = []
         self.drives: list[TireDrive | None] = []
@@ -175,13 +178,15 @@ class World:
                 if spec.chassis is not None:
                     tire = (tire_models or {}).get(spec.id)
                     wheels = WheelSet.build(spec.chassis, spec.mass, spec.yaw_inertia, self.road.gravity, tire)
-                    drive = TireDrive(wheels, self.clock, friction)
+                    phase = self.tire_phase if compiled_tire(tire) is not None else None
+                    drive = TireDrive(wheels, self.clock, friction, phase)
                     drive.attach(body)
                 self.space.add(body, shape)
             self.bodies.append(body)
             self.outlines.append(outline)
             self.drives.append(drive)
             self.radii.append(float(np.sqrt((outline ** 2).sum(axis=1)).max()))
+        self.tire_phase.bind()
         self.at_rest = list(self.obstacle)  # obstacles are always at rest
         self.original_outlines = [o.copy() for o in self.outlines]
         self.damaged = [False] * len(entities)
@@ -258,6 +263,7 @@ class World:
         self._touch["touching"].clear()
         self.acted.clear()
         self.clock.t = self.t
+        self.tire_phase.apply(dt)
         self.space.step(dt)
         if self._touch["error"] is not None:
             raise SimulationError(f"collision callback failed: {self._touch['error']}")
