@@ -202,6 +202,8 @@ def _index(world: World, vehicle_id: str) -> int:
 
 def _check_finite(world: World) -> None:
     """SimulationError, never a NaN result: every vehicle's state is a finite number."""
+    if world.finite():
+        return
     for k in world.vehicle_indices:
         state = world.state(k)
         if not all(math.isfinite(v) for v in state):

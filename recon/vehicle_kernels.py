@@ -427,3 +427,32 @@ def tire_phase(state: np.ndarray, vehicles: np.ndarray, wheels: np.ndarray, inpu
             accel[v, 0] = bx / vehicle[V_MASS]
             accel[v, 1] = by / vehicle[V_MASS]
     return acting
+
+
+# -- the engine's bookkeeping after a step -----------------------------------------------------
+@jit
+def all_finite(state: np.ndarray) -> bool:
+    """Whether every number of the bodies' state is finite."""
+    for r in range(state.shape[0]):
+        for c in range(state.shape[1]):
+            if not math.isfinite(state[r, c]):
+                return False
+    return True
+
+
+@jit
+def rest_candidates(state: np.ndarray, rows: np.ndarray, at_rest: np.ndarray, rest_speed: float,
+                    rest_yaw_rate: float, out: np.ndarray) -> int:
+    """Vehicles not at rest whose speed (``sqrt(vx**2 + vy**2)``, as pymunk's ``Vec2d.length``)
+    is below ``rest_speed`` and whose yaw rate is below ``rest_yaw_rate``: their slots into
+    ``out``, their number returned."""
+    n = 0
+    for k in range(rows.shape[0]):
+        if at_rest[k]:
+            continue
+        r = rows[k]
+        vx, vy, w = state[r, 3], state[r, 4], state[r, 5]
+        if math.sqrt(vx * vx + vy * vy) < rest_speed and abs(w) < rest_yaw_rate:
+            out[n] = k
+            n += 1
+    return n

@@ -274,43 +274,34 @@ class TirePhase:
         else:
             self._resting.discard(slot)
 
-    def bind(self) -> None:
-        """Map every drive's body to its row of ``pymunk.batch`` (once every body is in the space)."""
-        import pymunk.batch as pb
+    def bind(self, row_of: dict | None = None) -> None:
+        """Map every drive's body to its row of ``pymunk.batch`` (once every body is in the space);
+        ``row_of`` maps body ids to rows if the caller has read them already."""
+        from recon.engine.batch import ForceWriter, StateReader, body_rows
 
         vk = self._vk
-        self._pb = pb
-        self._read_fields = (pb.BodyFields.ANGLE | pb.BodyFields.POSITION | pb.BodyFields.VELOCITY
-                             | pb.BodyFields.ANGULAR_VELOCITY)
-        self._write_fields = pb.BodyFields.FORCE | pb.BodyFields.TORQUE
-        ids = pb.Buffer()
-        pb.get_space_bodies(self.space, pb.BodyFields.BODY_ID, ids)
-        order = list(memoryview(ids.int_buf()).cast("P"))
-        row_of = {body_id: row for row, body_id in enumerate(order)}
+        if row_of is None:
+            row_of = body_rows(self.space)
         for slot, body in enumerate(self.bodies):
             self.vehicles[slot, vk.V_ROW] = row_of[body.id]
-        self._n_rows = len(order)
-        self._state_buffer = pb.Buffer()
-        self.out = np.zeros((len(order), 3))
-        self._out_buffer = pb.Buffer()
-        self._out_buffer.set_float_buf(self.out.reshape(-1))
+        self._reader = StateReader(self.space, len(row_of))
+        self._writer = ForceWriter(self.space, len(row_of))
+        self.out = self._writer.out
         self._bound = True
 
-    def apply(self, dt: float) -> int:
-        """Set every driven body's force and torque for the step of ``dt`` [s] about to run;
-        returns how many vehicles' tires acted (none: nothing is written)."""
+    def apply(self, dt: float, state: np.ndarray | None = None) -> int:
+        """Set every driven body's force and torque for the step of ``dt`` [s] about to run, from
+        ``state`` (every body as :class:`recon.engine.batch.StateReader` reads it; read here if not
+        given); returns how many vehicles' tires acted (none: nothing is written)."""
         for slot in self._resting:  # as the seam's drive does in the step: no load transfer at rest
             self.accel[slot] = 0.0
         self._resting.clear()
         if not self._on:
             return 0
-        vk = self._vk
-        buffer = self._state_buffer
-        buffer.clear()
-        self._pb.get_space_bodies(self.space, self._read_fields, buffer)
-        state = np.frombuffer(buffer.float_buf(), dtype=np.float64).reshape(self._n_rows, 6)
-        acting = vk.tire_phase(state, self.vehicles, self.wheels, self.inputs, self.zones, self.zone_xy, self.road_mu,
-                               self.clock.t, dt, self.accel, self.out)
+        if state is None:
+            state = self._reader.read()
+        acting = self._vk.tire_phase(state, self.vehicles, self.wheels, self.inputs, self.zones, self.zone_xy,
+                                     self.road_mu, self.clock.t, dt, self.accel, self.out)
         if acting:
-            self._pb.set_space_bodies(self.space, self._write_fields, self._out_buffer)
+            self._writer.write()
         return acting

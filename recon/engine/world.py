@@ -23,6 +23,7 @@ import numpy as np
 import pymunk
 import shapely
 
+from recon import proximity_kernels as pk, vehicle_kernels as vk
 from recon.errors import SimulationError
 from recon.geometry import as_outline
 from recon.impact.base import ImpactModel, Participant
@@ -54,6 +55,11 @@ REJOIN_WINDOW = 0.05
 #: goes on being resolved outside any impact record
 RESTING_SPEED = 0.3
 RESTING_TIME = 0.02
+
+#: [m] :meth:`World.near_contact` counts hulls within this distance beyond their reach as near
+NEAR_MARGIN = 0.01
+#: [m] outlines farther apart than this go to no impact model (it would find no overlap)
+OUTLINE_GAP = 1e-6
 
 
 @dataclass
@@ -87,6 +93,11 @@ class ActiveImpact:
     #: per impact step, raw (see frame_dict), thinned evenly past MAX_KEPT_FRAMES
     frames: Thinned = field(default_factory=lambda: Thinned(MAX_KEPT_FRAMES))
     quiet_since: tuple | None = None  #: (t, velocities, energy, dissipated) when compression ended with the bodies still touching
+
+
+def _ccw(corners: list) -> bool:
+    (ax, ay), (bx, by), (cx, cy) = corners
+    return (bx - ax) * (cy - ay) - (by - ay) * (cx - ax) >= 0.0
 
 
 def _on_touch(arbiter: pymunk.Arbiter, space: pymunk.Space, data: dict) -> None:
@@ -152,16 +163,17 @@ class World:
         self.outlines: list[np.ndarray] = []
         self.drives: list[TireDrive | None] = []
         self.radii: list[float] = []
-        self._obstacle_geometry: dict[int, shapely.Polygon] = {}
+        self.shapes: dict[int, pymunk.Poly] = {}  #: each vehicle's hull in pymunk (the broad phase)
+        triangles = []  #: the obstacles' triangles, global frame, counter-clockwise (near_contact)
         for index, spec in enumerate(entities):
             drive = None
             outline = as_outline(spec.outline)
             if isinstance(spec, Obstacle):
                 body = self.space.static_body
                 polygon = shapely.polygons(outline)
-                self._obstacle_geometry[index] = polygon
                 for triangle in shapely.get_parts(shapely.constrained_delaunay_triangles(polygon)):
                     corners = [tuple(c) for c in np.asarray(triangle.exterior.coords)[:3]]
+                    triangles.append(corners if _ccw(corners) else corners[::-1])
                     shape = pymunk.Poly(body, corners)
                     shape.collision_type = OBSTACLE
                     shape.recon_index = index
@@ -175,6 +187,7 @@ class World:
                 shape = pymunk.Poly(body, [tuple(p) for p in outline])
                 shape.collision_type = VEHICLE
                 shape.recon_index = index
+                self.shapes[index] = shape
                 if spec.chassis is not None:
                     tire = (tire_models or {}).get(spec.id)
                     wheels = WheelSet.build(spec.chassis, spec.mass, spec.yaw_inertia, self.road.gravity, tire)
@@ -186,8 +199,10 @@ class World:
             self.outlines.append(outline)
             self.drives.append(drive)
             self.radii.append(float(np.sqrt((outline ** 2).sum(axis=1)).max()))
-        self.tire_phase.bind()
         self.at_rest = list(self.obstacle)  # obstacles are always at rest
+        self._bind_state(triangles)
+        self.tire_phase.bind(self._row_of)
+        self._seam_drives = [d for d in self.drives if d is not None and d.phase is None]
         self.original_outlines = [o.copy() for o in self.outlines]
         self.damaged = [False] * len(entities)
         #: per vehicle: the wheel states in force, from t = 0 and after each impact
@@ -235,8 +250,82 @@ class World:
 
     def state(self, index: int) -> tuple[float, float, float, float, float, float]:
         """``(x, y, heading [rad], vx, vy, yaw_rate [rad/s])`` of one vehicle."""
+        row = self._row_of_index.get(index)
+        if self._fresh and row is not None:
+            a, x, y, vx, vy, w = self._state[row].tolist()
+            return (x, y, a, vx, vy, w)
         b = self.bodies[index]
         return (b.position.x, b.position.y, b.angle, b.velocity.x, b.velocity.y, b.angular_velocity)
+
+    # -- every body's state, read at once ----------------------------------------------------
+    def _bind_state(self, triangles: list) -> None:
+        """Rows of ``pymunk.batch`` for the bodies, and the arrays of :meth:`near_contact`."""
+        from recon.engine.batch import StateReader, body_rows
+
+        self._row_of = body_rows(self.space)
+        self._n_rows = len(self._row_of)
+        self._row_of_index = {k: self._row_of[self.bodies[k].id] for k in self.vehicle_indices}
+        self._rows = np.array([self._row_of_index[k] for k in self.vehicle_indices], dtype=np.int64)
+        self._slot_of = {k: n for n, k in enumerate(self.vehicle_indices)}
+        self._reader = StateReader(self.space, self._n_rows)
+        self._state = self._reader.read()
+        self._fresh = False
+        self._resting = np.zeros(len(self.vehicle_indices), dtype=np.bool_)  #: at_rest, by vehicle slot
+        self._candidates = np.zeros(len(self.vehicle_indices), dtype=np.int64)
+        self._radii = np.array([self.radii[k] for k in self.vehicle_indices], dtype=float)
+        width = max([len(self.outlines[k]) for k in self.vehicle_indices] + [3])
+        self._hulls = np.zeros((len(self.vehicle_indices), width, 2))
+        self._hull_counts = np.zeros(len(self.vehicle_indices), dtype=np.int64)
+        self._outlines = np.zeros((len(self.vehicle_indices), width, 2))
+        self._outline_counts = np.zeros(len(self.vehicle_indices), dtype=np.int64)
+        for k in self.vehicle_indices:
+            self._set_hull(k, self.outlines[k], pymunk_too=False)
+        self._triangles = np.array(triangles, dtype=float).reshape(-1, 3, 2)
+        centres = self._triangles.mean(axis=1)
+        reach = np.sqrt(((self._triangles - centres[:, None, :]) ** 2).sum(axis=2)).max(axis=1, initial=0.0)
+        self._tri_circles = np.column_stack((centres, reach)).reshape(-1, 3)
+
+    def _refresh(self) -> None:
+        """Read every body's state (angle, x, y, vx, vy, w by pymunk.batch row) in one call.
+
+        The read stays valid until a body changes: bodies change only in :meth:`step` (which reads
+        again at its end) and :meth:`update_rest` (which writes what it changes into the read as
+        well), so the next step's tire phase starts from it.
+        """
+        self._state = self._reader.read()
+        self._fresh = True
+
+    def _set_hull(self, k: int, outline: np.ndarray, pymunk_too: bool = True) -> None:
+        """Vehicle ``k``'s outline as it is now and its convex hull: the hull is its pymunk shape
+        (the broad phase, a hull of the crushed outline: a corner cut off no longer counts), and
+        both go to :meth:`near_contact`."""
+        outline = np.ascontiguousarray(outline, dtype=np.float64)
+        hull = pk.convex_hull(outline)
+        slot = self._slot_of[k]
+        if len(outline) > self._outlines.shape[1]:
+            for name in ("_hulls", "_outlines"):
+                old = getattr(self, name)
+                wider = np.zeros((old.shape[0], len(outline), 2))
+                wider[:, :old.shape[1]] = old
+                setattr(self, name, wider)
+        self._hulls[slot, :len(hull)] = hull
+        self._hull_counts[slot] = len(hull)
+        self._outlines[slot, :len(outline)] = outline
+        self._outline_counts[slot] = len(outline)
+        radius = pk.reach(hull)  # the farthest point of an outline is a corner of its hull
+        if radius > self.radii[k]:  # thinning may move a boundary out by a fraction of a millimetre
+            self.radii[k] = radius
+            self._radii[slot] = radius
+        if pymunk_too and len(hull) >= 3:
+            self.shapes[k].unsafe_set_vertices([tuple(p) for p in hull.tolist()], pymunk.Transform.identity())
+
+    def _set_outline(self, k: int, outline: np.ndarray) -> None:
+        """Entity ``k``'s outline is cut: keep it, and a vehicle's hull with it."""
+        if outline is self.outlines[k]:
+            return
+        self.outlines[k] = outline
+        if k in self._slot_of:
+            self._set_hull(k, outline)
 
     def kinetic_energy(self, indices: tuple[int, ...]) -> float:
         """[J] translational plus yaw kinetic energy of some vehicles (obstacles have none)."""
@@ -258,23 +347,33 @@ class World:
 
     # -- stepping --------------------------------------------------------------------------
     def step(self, dt: float) -> None:
-        """Advance by ``dt`` [s]: pymunk moves the bodies (tire forces in their velocity_func),
+        """Advance by ``dt`` [s]: the tire phase sets the wheel forces, pymunk moves the bodies,
         then every contact goes through the impact model."""
-        self._touch["touching"].clear()
+        touching = self._touch["touching"]
+        touching.clear()
         self.acted.clear()
         self.clock.t = self.t
-        self.tire_phase.apply(dt)
+        self.tire_phase.apply(dt, self._state if self._fresh else None)
+        self._fresh = False
         self.space.step(dt)
         if self._touch["error"] is not None:
             raise SimulationError(f"collision callback failed: {self._touch['error']}")
-        for drive in self.drives:
-            if drive is not None and drive.error is not None:
+        for drive in self._seam_drives:
+            if drive.error is not None:
                 raise SimulationError(f"tire force callback failed: {drive.error}")
         self.t += dt
-        pairs = sorted(self._touch["touching"] | set(self.active) | set(self.resting))
-        for pair in pairs:
-            self._resolve(pair, dt)
-        self.settle()
+        if touching or self.active or self.resting:
+            for pair in sorted(touching | set(self.active) | set(self.resting)):
+                self._resolve(pair, dt)
+        if self.separated or self.latched:
+            self.settle()
+        self._refresh()
+
+    def finite(self) -> bool:
+        """Whether every body's state is a finite number."""
+        if not self._fresh:
+            self._refresh()
+        return vk.all_finite(self._state)
 
     def _after_impact(self, k: int) -> None:
         """Apply ``after_impact`` at the end of the vehicle's first impact; record the wheel states."""
@@ -316,20 +415,26 @@ class World:
         contact pushes would take momentum out of the pair. Nor is a body without wheels (no road
         force can have stopped it) unless it stands still already: a free body keeps its momentum.
         """
-        for k in self.vehicle_indices:
+        if not self._fresh:
+            self._refresh()
+        n = vk.rest_candidates(self._state, self._rows, self._resting, rest_speed, rest_yaw_rate, self._candidates)
+        for slot in self._candidates[:n].tolist():
+            k = self.vehicle_indices[slot]
+            if self.in_contact(k):
+                continue
+            row = self._state[self._rows[slot]]
+            if self.drives[k] is None and (row[3] != 0.0 or row[4] != 0.0 or row[5] != 0.0):
+                continue
             body = self.bodies[k]
-            if self.at_rest[k] or self.in_contact(k):
-                continue
-            if self.drives[k] is None and (body.velocity.x != 0.0 or body.velocity.y != 0.0
-                                           or body.angular_velocity != 0.0):
-                continue
-            if body.velocity.length < rest_speed and abs(body.angular_velocity) < rest_yaw_rate:
-                body.velocity = (0.0, 0.0)
-                body.angular_velocity = 0.0
-                self._set_rest(k, True)
+            body.velocity = (0.0, 0.0)
+            body.angular_velocity = 0.0
+            row[3:6] = 0.0  # the state read stays the bodies' state
+            self._set_rest(k, True)
 
     def _set_rest(self, index: int, value: bool) -> None:
         self.at_rest[index] = value
+        if index in self._slot_of:
+            self._resting[self._slot_of[index]] = value
         drive = self.drives[index]
         if drive is not None:
             drive.at_rest = value
@@ -339,28 +444,30 @@ class World:
         return all(self.at_rest) and not self.active and not self.separated
 
     def near_contact(self, horizon: float) -> bool:
-        """Whether two vehicles could touch within ``horizon`` [s] (or already do)."""
-        vehicles = self.vehicle_indices
-        for n, i in enumerate(vehicles):
-            bi = self.bodies[i]
-            own = bi.velocity.length + abs(bi.angular_velocity) * self.radii[i]
-            if self.at_rest[i]:
-                own = 0.0
-            for j in vehicles[n + 1:]:
-                bj = self.bodies[j]
-                reach = own + (0.0 if self.at_rest[j] else bj.velocity.length + abs(bj.angular_velocity) * self.radii[j])
-                gap = (bi.position - bj.position).length - self.radii[i] - self.radii[j]
-                if gap <= reach * horizon + 0.01:
-                    return True
-            if own > 0.0:
-                for k, polygon in self._obstacle_geometry.items():
-                    gap = shapely.distance(polygon, shapely.Point(bi.position.x, bi.position.y)) - self.radii[i]
-                    if gap <= own * horizon + 0.01:
-                        return True
-        return False
+        """Whether two vehicles, or a moving vehicle and an obstacle, could touch within
+        ``horizon`` [s] (or already do): the outlines' distance against how fast the bodies can
+        close it (:func:`recon.proximity_kernels.near_contact`; 1 cm to spare)."""
+        if not self._fresh:
+            self._refresh()
+        return pk.near_contact(self._state, self._rows, self._radii, self._hulls, self._hull_counts, self._outlines,
+                               self._outline_counts, self._triangles, self._tri_circles, horizon, NEAR_MARGIN)
+
+    def _apart(self, pair: tuple[int, int]) -> bool:
+        """Whether the pair's outlines are clear of each other now (only their hulls touch)."""
+        poses = []
+        for k in pair:
+            if self.obstacle[k]:
+                poses.append((0.0, 0.0, 0.0))
+            else:
+                body = self.bodies[k]
+                x, y = body.position
+                poses.append((x, y, body.angle))
+        return pk.outlines_apart(self.outlines[pair[0]], poses[0], self.outlines[pair[1]], poses[1], OUTLINE_GAP)
 
     def _resolve(self, pair: tuple[int, int], dt: float) -> None:
         i, j = pair
+        if pair not in self.active and pair not in self.resting and self._apart(pair):
+            return  # only the hulls touch: the impact model would find no overlap (and change nothing)
         a, b = self.participant(i), self.participant(j)
         if pair in self.resting:
             if self._rest_contact(pair, a, b, dt):
@@ -409,9 +516,9 @@ class World:
             impact.impulse = impact.impulse + impulse
             impact.dissipated += work
             if result.outline_a is not None:
-                self.outlines[i] = result.outline_a
+                self._set_outline(i, result.outline_a)
             if result.outline_b is not None:
-                self.outlines[j] = result.outline_b
+                self._set_outline(j, result.outline_b)
             impact.crushed_area[a.id] += result.crushed_area_a
             impact.crushed_area[b.id] += result.crushed_area_b
             impact.normal_force_max = max(impact.normal_force_max, result.normal_force)
@@ -547,7 +654,7 @@ class World:
         self._push(pair, result)
         for k, outline in ((i, result.outline_a), (j, result.outline_b)):
             if outline is not None:
-                self.outlines[k] = outline
+                self._set_outline(k, outline)
 
     def _frame(self, pair: tuple[int, int], result: Any) -> tuple:
         """What a picture of this impact step needs, kept raw (see :func:`frame_dict`): a few

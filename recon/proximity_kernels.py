@@ -1,0 +1,298 @@
+"""Which bodies could touch soon: the engine's near-contact test, compiled (numba).
+
+The engine takes the fine (impact) time step while two bodies could come into contact within
+the next step. Two convex hulls that are ``d`` apart cannot touch within a time ``h`` if
+``d > h (|v_i - v_j| + |w_i| R_i + |w_j| R_j) + margin``: no point of either body moves towards
+the other faster than that (``R`` the reach of a body's outline from its CG, the velocities held
+over ``h``; ``margin`` covers the small change the tires make). The bound holds for any two rigid
+outlines, convex or not. Each pair is tested with its bounding circles first, then with its
+convex hulls, and only the pairs still close with the outlines themselves: a crushed outline is
+concave, and its hull would keep a pair "close" while one body slides out of the other's dent.
+So the fine step ends as soon as a separated pair has moved apart. A fixed obstacle is tested
+against its triangles the same way.
+
+Every pair is tested in one compiled loop (a few nanoseconds for a distant pair).
+
+Arrays (float64): ``state`` one row per pymunk body as ``pymunk.batch`` reads it (angle, x, y, vx,
+vy, w); ``rows[k]`` vehicle k's row; ``hulls[k, :hull_counts[k]]`` its convex hull in body axes
+(counter-clockwise) and ``outlines[k, :counts[k]]`` its outline; ``triangles[t]`` the obstacles' triangles (global frame) with their bounding
+circles ``tri_circles[t] = (cx, cy, r)``.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from recon.geometry_kernels import _point_in_ring, _segments_meet, jit, point_segment_distance2
+
+__all__ = ["convex_hull", "reach", "convex_distance", "outline_distance", "outlines_within", "near_contact",
+           "outlines_apart"]
+
+
+@jit
+def _cross(ox: float, oy: float, ax: float, ay: float, bx: float, by: float) -> float:
+    return (ax - ox) * (by - oy) - (ay - oy) * (bx - ox)
+
+
+@jit
+def convex_hull(points: np.ndarray) -> np.ndarray:
+    """The convex hull of ``(n, 2)`` points, counter-clockwise, without collinear vertices
+    (Andrew's monotone chain)."""
+    n = points.shape[0]
+    # by x, then by y: a stable sort by y, then a stable sort of that by x
+    by_y = np.argsort(points[:, 1], kind="mergesort")
+    order = by_y[np.argsort(points[by_y, 0], kind="mergesort")]
+    hull = np.empty((2 * n + 1, 2))
+    k = 0
+    for idx in range(n):
+        px, py = points[order[idx], 0], points[order[idx], 1]
+        while k >= 2 and _cross(hull[k - 2, 0], hull[k - 2, 1], hull[k - 1, 0], hull[k - 1, 1], px, py) <= 0.0:
+            k -= 1
+        hull[k, 0], hull[k, 1] = px, py
+        k += 1
+    lower = k + 1
+    for idx in range(n - 2, -1, -1):
+        px, py = points[order[idx], 0], points[order[idx], 1]
+        while k >= lower and _cross(hull[k - 2, 0], hull[k - 2, 1], hull[k - 1, 0], hull[k - 1, 1], px, py) <= 0.0:
+            k -= 1
+        hull[k, 0], hull[k, 1] = px, py
+        k += 1
+    m = max(k - 1, 1)
+    out = np.empty((m, 2))
+    for r in range(m):
+        out[r, 0], out[r, 1] = hull[r, 0], hull[r, 1]
+    return out
+
+
+@jit
+def reach(points: np.ndarray) -> float:
+    """[m] the largest distance of a point from the origin (a body's CG)."""
+    best = 0.0
+    for r in range(points.shape[0]):
+        d = math.sqrt(points[r, 0] * points[r, 0] + points[r, 1] * points[r, 1])
+        if d > best:
+            best = d
+    return best
+
+
+@jit
+def _separation(a: np.ndarray, na: int, b: np.ndarray, nb: int) -> float:
+    """Largest signed gap of ``b``'s vertices beyond an edge line of the convex CCW polygon ``a``
+    (positive: an edge of ``a`` separates them)."""
+    best = -math.inf
+    for i in range(na):
+        j = i + 1 if i + 1 < na else 0
+        ex, ey = a[j, 0] - a[i, 0], a[j, 1] - a[i, 1]
+        length = math.sqrt(ex * ex + ey * ey)
+        if length <= 0.0:
+            continue
+        nx, ny = ey / length, -ex / length  # outward for a counter-clockwise ring
+        gap = math.inf
+        for k in range(nb):
+            d = nx * (b[k, 0] - a[i, 0]) + ny * (b[k, 1] - a[i, 1])
+            if d < gap:
+                gap = d
+        if gap > best:
+            best = gap
+    return best
+
+
+@jit
+def convex_distance(a: np.ndarray, na: int, b: np.ndarray, nb: int) -> float:
+    """Distance between two convex counter-clockwise polygons (their first ``na``, ``nb`` rows);
+    0 when they overlap or touch."""
+    if _separation(a, na, b, nb) <= 0.0 and _separation(b, nb, a, na) <= 0.0:
+        return 0.0  # no separating edge of either: convex polygons that overlap
+    best = math.inf
+    for i in range(na):
+        for j in range(nb):
+            j2 = j + 1 if j + 1 < nb else 0
+            d = point_segment_distance2(a[i, 0], a[i, 1], b[j, 0], b[j, 1], b[j2, 0], b[j2, 1])
+            if d < best:
+                best = d
+    for j in range(nb):
+        for i in range(na):
+            i2 = i + 1 if i + 1 < na else 0
+            d = point_segment_distance2(b[j, 0], b[j, 1], a[i, 0], a[i, 1], a[i2, 0], a[i2, 1])
+            if d < best:
+                best = d
+    return math.sqrt(best)
+
+
+@jit
+def outline_distance(a: np.ndarray, na: int, b: np.ndarray, nb: int) -> float:
+    """Distance between two simple polygons (their first ``na``, ``nb`` rows, either winding,
+    convex or not); 0 when they overlap, touch or one holds the other."""
+    best = math.inf
+    for i in range(na):
+        i2 = i + 1 if i + 1 < na else 0
+        for j in range(nb):
+            j2 = j + 1 if j + 1 < nb else 0
+            if _segments_meet(a[i, 0], a[i, 1], a[i2, 0], a[i2, 1], b[j, 0], b[j, 1], b[j2, 0], b[j2, 1]):
+                return 0.0
+            # segments that do not meet are closest at an end of one of them
+            d = min(point_segment_distance2(a[i, 0], a[i, 1], b[j, 0], b[j, 1], b[j2, 0], b[j2, 1]),
+                    point_segment_distance2(b[j, 0], b[j, 1], a[i, 0], a[i, 1], a[i2, 0], a[i2, 1]))
+            if d < best:
+                best = d
+    if _point_in_ring(a[0, 0], a[0, 1], b[:nb]) or _point_in_ring(b[0, 0], b[0, 1], a[:na]):
+        return 0.0
+    return math.sqrt(best)
+
+
+@jit
+def _gap_to_hull(px: float, py: float, qx: float, qy: float, hull: np.ndarray, nh: int) -> float:
+    """A lower bound of the distance from the segment ``p -> q`` to a convex counter-clockwise
+    polygon: the largest gap of both ends beyond one of its edge lines (the polygon lies behind
+    every one of them)."""
+    best = -math.inf
+    for e in range(nh):
+        f = e + 1 if e + 1 < nh else 0
+        ex, ey = hull[f, 0] - hull[e, 0], hull[f, 1] - hull[e, 1]
+        length = math.sqrt(ex * ex + ey * ey)
+        if length <= 0.0:
+            continue
+        nx, ny = ey / length, -ex / length
+        gap = min(nx * (px - hull[e, 0]) + ny * (py - hull[e, 1]), nx * (qx - hull[e, 0]) + ny * (qy - hull[e, 1]))
+        if gap > best:
+            best = gap
+    return best
+
+
+@jit
+def outlines_within(a: np.ndarray, na: int, hull_a: np.ndarray, nha: int, b: np.ndarray, nb: int,
+                    hull_b: np.ndarray, nhb: int, distance: float) -> bool:
+    """Whether two simple polygons (first ``na``, ``nb`` rows; their convex hulls given) come
+    within ``distance`` of each other (or overlap, or one holds the other):
+    :func:`outline_distance` ``<= distance``, testing only the edges of each that come that close
+    to the other's hull."""
+    keep_b = np.empty(nb, dtype=np.int64)
+    kb = 0
+    for j in range(nb):
+        j2 = j + 1 if j + 1 < nb else 0
+        if _gap_to_hull(b[j, 0], b[j, 1], b[j2, 0], b[j2, 1], hull_a, nha) <= distance:
+            keep_b[kb] = j
+            kb += 1
+    d2 = distance * distance
+    if kb:
+        for i in range(na):
+            i2 = i + 1 if i + 1 < na else 0
+            if _gap_to_hull(a[i, 0], a[i, 1], a[i2, 0], a[i2, 1], hull_b, nhb) > distance:
+                continue
+            for r in range(kb):
+                j = keep_b[r]
+                j2 = j + 1 if j + 1 < nb else 0
+                if _segments_meet(a[i, 0], a[i, 1], a[i2, 0], a[i2, 1], b[j, 0], b[j, 1], b[j2, 0], b[j2, 1]) \
+                        or point_segment_distance2(a[i, 0], a[i, 1], b[j, 0], b[j, 1], b[j2, 0], b[j2, 1]) <= d2 \
+                        or point_segment_distance2(b[j, 0], b[j, 1], a[i, 0], a[i, 1], a[i2, 0], a[i2, 1]) <= d2:
+                    return True
+    return _point_in_ring(a[0, 0], a[0, 1], b[:nb]) or _point_in_ring(b[0, 0], b[0, 1], a[:na])
+
+
+@jit
+def _placed(hull: np.ndarray, n: int, angle: float, x: float, y: float, out: np.ndarray) -> None:
+    c, s = math.cos(angle), math.sin(angle)
+    for r in range(n):
+        px, py = hull[r, 0], hull[r, 1]
+        out[r, 0] = x + c * px - s * py
+        out[r, 1] = y + s * px + c * py
+
+
+@jit
+def near_contact(state: np.ndarray, rows: np.ndarray, radii: np.ndarray, hulls: np.ndarray, hull_counts: np.ndarray,
+                 outlines: np.ndarray, counts: np.ndarray, triangles: np.ndarray, tri_circles: np.ndarray,
+                 horizon: float, margin: float) -> bool:
+    """Whether any two vehicles, or a moving vehicle and an obstacle, could touch within
+    ``horizon`` [s] (or already do), by the bound of the module docstring: the bounding circles,
+    then the hulls, then the outlines themselves (``outlines[k, :counts[k]]``, body axes), each
+    test only for the pairs the one before could not rule out."""
+    n = rows.shape[0]
+    m = max(hulls.shape[1], outlines.shape[1])
+    hull_a = np.empty((m, 2))
+    hull_b = np.empty((m, 2))
+    ring_a = np.empty((m, 2))
+    ring_b = np.empty((m, 2))
+    for i in range(n):
+        ri = rows[i]
+        ai, xi, yi, vxi, vyi, wi = state[ri, 0], state[ri, 1], state[ri, 2], state[ri, 3], state[ri, 4], state[ri, 5]
+        spin_i = abs(wi) * radii[i]
+        own = math.sqrt(vxi * vxi + vyi * vyi) + spin_i
+        hull_placed = False
+        ring_placed = False
+        for j in range(i + 1, n):
+            rj = rows[j]
+            dvx, dvy = vxi - state[rj, 3], vyi - state[rj, 4]
+            reach = math.sqrt(dvx * dvx + dvy * dvy) + spin_i + abs(state[rj, 5]) * radii[j]
+            allowed = reach * horizon + margin
+            dx, dy = state[rj, 1] - xi, state[rj, 2] - yi
+            if math.sqrt(dx * dx + dy * dy) - radii[i] - radii[j] > allowed:
+                continue
+            if not hull_placed:
+                _placed(hulls[i], hull_counts[i], ai, xi, yi, hull_a)
+                hull_placed = True
+            _placed(hulls[j], hull_counts[j], state[rj, 0], state[rj, 1], state[rj, 2], hull_b)
+            if convex_distance(hull_a, hull_counts[i], hull_b, hull_counts[j]) > allowed:
+                continue
+            if not ring_placed:
+                _placed(outlines[i], counts[i], ai, xi, yi, ring_a)
+                ring_placed = True
+            _placed(outlines[j], counts[j], state[rj, 0], state[rj, 1], state[rj, 2], ring_b)
+            if outlines_within(ring_a, counts[i], hull_a, hull_counts[i], ring_b, counts[j], hull_b, hull_counts[j],
+                               allowed):
+                return True
+        if own > 0.0:
+            allowed = own * horizon + margin
+            for t in range(triangles.shape[0]):
+                dx, dy = tri_circles[t, 0] - xi, tri_circles[t, 1] - yi
+                if math.sqrt(dx * dx + dy * dy) - radii[i] - tri_circles[t, 2] > allowed:
+                    continue
+                if not hull_placed:
+                    _placed(hulls[i], hull_counts[i], ai, xi, yi, hull_a)
+                    hull_placed = True
+                if convex_distance(hull_a, hull_counts[i], triangles[t], 3) > allowed:
+                    continue
+                if not ring_placed:
+                    _placed(outlines[i], counts[i], ai, xi, yi, ring_a)
+                    ring_placed = True
+                if outlines_within(ring_a, counts[i], hull_a, hull_counts[i], triangles[t], 3, triangles[t], 3,
+                                   allowed):
+                    return True
+    return False
+
+
+@jit
+def outlines_apart(a: np.ndarray, pose_a: tuple, b: np.ndarray, pose_b: tuple, clearance: float) -> bool:
+    """Whether two simple outlines (body axes, each placed at its pose ``(x, y, angle)``) are
+    more than ``clearance`` [m] apart: no edge of one meets or comes within ``clearance`` of an
+    edge of the other, and neither holds the other. The engine skips the impact model for such a
+    pair (the model would find no overlap); a pair that may touch goes to it."""
+    na, nb = a.shape[0], b.shape[0]
+    pa = np.empty((na, 2))
+    pb = np.empty((nb, 2))
+    _placed(a, na, pose_a[2], pose_a[0], pose_a[1], pa)
+    _placed(b, nb, pose_b[2], pose_b[0], pose_b[1], pb)
+    lo_ax, lo_ay, hi_ax, hi_ay = pa[0, 0], pa[0, 1], pa[0, 0], pa[0, 1]
+    for i in range(na):
+        lo_ax, hi_ax = min(lo_ax, pa[i, 0]), max(hi_ax, pa[i, 0])
+        lo_ay, hi_ay = min(lo_ay, pa[i, 1]), max(hi_ay, pa[i, 1])
+    lo_bx, lo_by, hi_bx, hi_by = pb[0, 0], pb[0, 1], pb[0, 0], pb[0, 1]
+    for j in range(nb):
+        lo_bx, hi_bx = min(lo_bx, pb[j, 0]), max(hi_bx, pb[j, 0])
+        lo_by, hi_by = min(lo_by, pb[j, 1]), max(hi_by, pb[j, 1])
+    if lo_bx > hi_ax + clearance or lo_ax > hi_bx + clearance or lo_by > hi_ay + clearance \
+            or lo_ay > hi_by + clearance:
+        return True
+    c2 = clearance * clearance
+    for i in range(na):
+        i2 = i + 1 if i + 1 < na else 0
+        for j in range(nb):
+            j2 = j + 1 if j + 1 < nb else 0
+            if _segments_meet(pa[i, 0], pa[i, 1], pa[i2, 0], pa[i2, 1], pb[j, 0], pb[j, 1], pb[j2, 0], pb[j2, 1]):
+                return False
+            # segments that do not meet are closest at an end of one of them
+            if point_segment_distance2(pa[i, 0], pa[i, 1], pb[j, 0], pb[j, 1], pb[j2, 0], pb[j2, 1]) <= c2 \
+                    or point_segment_distance2(pb[j, 0], pb[j, 1], pa[i, 0], pa[i, 1], pa[i2, 0], pa[i2, 1]) <= c2:
+                return False
+    return not (_point_in_ring(pa[0, 0], pa[0, 1], pb) or _point_in_ring(pb[0, 0], pb[0, 1], pa))
