@@ -6,7 +6,6 @@ The public names are listed in ``__all__``; everything else is an implementation
 from typing import Any
 
 from recon.errors import ReconError, SceneError, SimulationError
-from recon.scene import Scene, VehicleSpec, load_scene
 
 __all__ = [
     "ReconError",
@@ -23,7 +22,13 @@ __version__ = "0.1.0"
 
 
 def __getattr__(name: str) -> Any:
-    """``simulate`` and ``Result`` load the pymunk engine only when first used."""
+    """Everything loads when first used: the scene reader (numpy, shapely) with ``load_scene``,
+    ``Scene`` and ``VehicleSpec``, the pymunk engine and the compiled kernels with ``simulate``
+    and ``Result``. So ``import recon`` and ``recon models`` start quickly."""
+    if name in ("Scene", "VehicleSpec", "load_scene"):
+        import recon.scene
+
+        return getattr(recon.scene, name)
     if name == "simulate":
         from recon.simulation import simulate
 

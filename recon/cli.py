@@ -44,6 +44,8 @@ def _parser() -> argparse.ArgumentParser:
     run.add_argument("--impact-model", metavar="M", help="impact model name (default: the scene's [impact] model)")
     run.add_argument("--dt-impact", type=float, metavar="S", help="impact time step in seconds (default: the scene's)")
     run.add_argument("--tire-model", metavar="T", help="tire model for every vehicle (default: each vehicle's tire_model)")
+    run.add_argument("--no-pictures", action="store_true",
+                     help="write result.json and trajectories.csv only (no PNGs: matplotlib is not loaded)")
     run.add_argument("--units", choices=tuple(OUTPUT_UNITS), default="si",
                      help="speed unit of the printed summary and of trajectories.csv (whose columns then carry it, "
                           "e.g. vx_kmh): si (m/s, the default), kmh or mph; result.json is always SI")
@@ -147,8 +149,12 @@ def _run(args: argparse.Namespace) -> int:
     if args.dt_impact is not None and not (math.isfinite(args.dt_impact) and 0.0 < args.dt_impact <= 0.05):
         raise ReconError(f"--dt-impact: must be in (0, 0.05] s, got {args.dt_impact}")
     result = simulate(scene, impact_model=args.impact_model, dt_impact=args.dt_impact, tire_model=args.tire_model)
-    path = result.save(args.out, units=args.units)
-    print(f"wrote {path} (and trajectories.csv, trajectories.png{', impact.png' if result.impacts else ''})")
+    path = result.save(args.out, units=args.units, pictures=not args.no_pictures)
+    if args.no_pictures:  # an earlier run's pictures would not show this result
+        for name in ("trajectories.png", "impact.png"):
+            (path.parent / name).unlink(missing_ok=True)
+    pictures = "" if args.no_pictures else f", trajectories.png{', impact.png' if result.impacts else ''}"
+    print(f"wrote {path} (and trajectories.csv{pictures})")
     for line in summary_lines(result.to_dict(), args.units):
         print(line)
     for warning in result.warnings:

@@ -15,8 +15,6 @@ import numpy as np
 import shapely
 from shapely.geometry import Polygon
 
-from recon.geometry_kernels import drop_degenerate_vertices, rigid_transform, ring_signed_area
-
 __all__ = [
     "rotation",
     "to_world",
@@ -57,14 +55,25 @@ def relative_transform(points_b: np.ndarray, pose_a: tuple, pose_b: tuple) -> np
     dx, dy = pbx - pax, pby - pay
     ca, sa = math.cos(ta), math.sin(ta)
     dtheta = tb - ta
+    from recon.geometry_kernels import rigid_transform  # compiled: loaded on first use, not with a scene
+
     return rigid_transform(np.ascontiguousarray(points_b, dtype=np.float64), math.cos(dtheta), math.sin(dtheta),
                            ca * dx + sa * dy, -sa * dx + ca * dy)
 
 
 def signed_area(ring: np.ndarray) -> float:
-    """Shoelace signed area of an unclosed ring [m^2]; positive when counter-clockwise
-    (:func:`recon.geometry_kernels.ring_signed_area` on any ``(n, 2)`` sequence)."""
-    return ring_signed_area(np.ascontiguousarray(ring, dtype=np.float64))
+    """Shoelace signed area of an unclosed ring [m^2]; positive when counter-clockwise.
+
+    The arithmetic of :func:`recon.geometry_kernels.ring_signed_area`, term for term, in plain
+    Python: loading a scene uses it, and loading a scene starts no compiler (``recon check``).
+    """
+    pts = np.asarray(ring, dtype=np.float64).tolist()
+    n = len(pts)
+    s = 0.0
+    for i in range(n):
+        (xi, yi), (xk, yk) = pts[i], pts[i + 1 if i + 1 < n else 0]
+        s += xi * yk - xk * yi
+    return 0.5 * s
 
 
 def as_outline(points: Sequence[Sequence[float]]) -> np.ndarray:
@@ -130,4 +139,6 @@ def remove_degenerate_vertices(ring: np.ndarray, eps: float = 1e-9) -> np.ndarra
     one of each run of such vertices per pass, so that spikes fold up cleanly, until none is
     left or three vertices remain.
     """
+    from recon.geometry_kernels import drop_degenerate_vertices
+
     return drop_degenerate_vertices(np.ascontiguousarray(ring, dtype=np.float64), float(eps))

@@ -9,7 +9,6 @@ from __future__ import annotations
 
 import difflib
 from collections.abc import Callable
-from importlib.metadata import entry_points
 from typing import Generic, TypeVar
 
 __all__ = ["Registry"]
@@ -42,6 +41,8 @@ class Registry(Generic[T]):
         if self._discovered:
             return
         self._discovered = True
+        from importlib.metadata import entry_points  # (about 20 ms: only when a plugin may be asked for)
+
         for ep in entry_points(group=self.group):
             if ep.name in self._entries:
                 continue
@@ -64,7 +65,12 @@ class Registry(Generic[T]):
         return [(n, self._entries[n][1]) for n in sorted(self._entries)]
 
     def factory(self, name: str) -> Callable[..., T]:
-        """The factory registered as ``name``; ValueError naming the known ones otherwise."""
+        """The factory registered as ``name``; ValueError naming the known ones otherwise.
+
+        A built-in name needs no search of the installed packages (a plugin of the same name
+        never replaces a built-in entry)."""
+        if name in self._entries:
+            return self._entries[name][0]
         self._discover()
         if name not in self._entries:
             known = ", ".join(sorted(self._entries))

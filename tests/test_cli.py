@@ -38,6 +38,19 @@ def test_run_writes_result_json_with_the_schema(tmp_path, capsys):
     assert "wrote" in capsys.readouterr().out
 
 
+def test_run_without_pictures_writes_the_data_only_and_loads_no_matplotlib(tmp_path):
+    out = tmp_path / "paper"
+    out.mkdir()
+    (out / "trajectories.png").write_bytes(b"an earlier run's picture")
+    script = ("import sys\nfrom recon.cli import main\n"
+              f"status = main(['run', {str(PAPER)!r}, '--out', {str(out)!r}, '--no-pictures'])\n"
+              "print(status, 'matplotlib' in sys.modules)")
+    done = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=300)
+    assert done.stdout.splitlines()[-1] == "0 False", done.stderr[-2000:]
+    assert done.stdout.splitlines()[0] == f"wrote {out / 'result.json'} (and trajectories.csv)"
+    assert sorted(p.name for p in out.iterdir()) == ["result.json", "trajectories.csv"]
+
+
 def test_run_with_the_rigid_model(tmp_path):
     assert main(["run", str(PAPER), "--out", str(tmp_path), "--impact-model", "rigid"]) == 0
     impact = json.loads((tmp_path / "result.json").read_text())["impacts"][0]

@@ -46,7 +46,9 @@ def save_figure(fig, path: Path) -> Path:  # type: ignore[no-untyped-def]
     from recon.result import atomic_write
 
     FigureCanvasAgg(fig)
-    return atomic_write(path, lambda tmp: fig.savefig(tmp, format=fmt))
+    # zlib level 3 instead of 6: a third of the encoding time for files about 10 % larger
+    options = {"pil_kwargs": {"compress_level": 3}} if fmt == "png" else {}
+    return atomic_write(path, lambda tmp: fig.savefig(tmp, format=fmt, **options))
 
 
 @dataclass(frozen=True)

@@ -63,22 +63,29 @@ def _title(result: dict, extra: str = "") -> str:
     return f"{scene.get('name', '')}: {s.get('impact_model', '')} impact, dt {s.get('dt_impact', 0) * 1e3:g} ms{extra}"
 
 
+def _margins(fig: Figure, left: float, right: float, bottom: float, top: float, **grid: float) -> None:
+    """Fixed margins in inches (no layout engine: a constrained layout measures every text of the
+    figure again at each draw, which cost more than the drawing itself)."""
+    w, h = fig.get_size_inches()
+    fig.subplots_adjust(left=left / w, right=1.0 - right / w, bottom=bottom / h, top=1.0 - top / h, **grid)
+
+
 def trajectories_figure(result: dict, *, every: float = 0.5, size: tuple = (8.0, 6.0), dpi: int = 150) -> Figure:
     """The plan view to scale: CG paths, outlines every ``every`` s, first contact (dashed), rest (filled)."""
-    fig = Figure(figsize=size, dpi=dpi, layout="constrained")
+    fig = Figure(figsize=size, dpi=dpi)
+    _margins(fig, left=0.75, right=0.15, bottom=0.55, top=0.35)
     ax = fig.add_subplot()
     draw_zones(ax, result.get("road", {}).get("zones", []))
     draw_obstacles(ax, result)
     artists = draw_trajectories(ax, result, every=every)
-    frame_axes(ax, plan_extent(result, every=every))
-    fig.canvas.draw()  # settle the equal-aspect limits before placing the bar and arrow
+    frame_axes(ax, plan_extent(result, every=every))  # limits to the fixed box's aspect: final already
     draw_scale_bar(ax)
     draw_north_arrow(ax)
     title = f"outlines every {every:g} s; dashed: first contact; filled: at rest"
     if any(a["moving"] for a in artists.values()):
         title += f"\nopen, with arrow: still moving at the end (arrow: {every:g} s of travel)"
     ax.legend(loc="best", fontsize=8, title=title, title_fontsize=7, framealpha=0.9)
-    ax.set_title(_title(result), fontsize=10)
+    ax.set_title(_title(result), fontsize=10, y=1.0)  # a fixed y: no search for tick labels above the axes
     return fig
 
 
@@ -87,7 +94,7 @@ def impact_figure(result: dict, impact_index: int = 0, *, panels: int = 6, size:
     """Small multiples of one impact: the deforming outlines at instants during it (Fig. 7)."""
     impact = result["impacts"][impact_index]
     frames = impact.get("frames") or []
-    fig = Figure(figsize=size, dpi=dpi, layout="constrained")
+    fig = Figure(figsize=size, dpi=dpi)
     if not frames:
         ax = fig.add_subplot()
         ax.text(0.5, 0.5, "no impact frames in this result", ha="center", va="center")
@@ -100,17 +107,24 @@ def impact_figure(result: dict, impact_index: int = 0, *, panels: int = 6, size:
     contact = np.asarray([p[1:] for p in impact["impact_point_path"]]) if impact["impact_point_path"] else pts
     centre = contact.mean(axis=0)
     half = max(3.0, 1.3 * float(np.max(np.abs(contact - centre))) + 2.0)
+    # one view for every panel: shared axes, tick labels on the outer panels only (fewer texts to lay out)
+    _margins(fig, left=0.6, right=0.15, bottom=0.5, top=0.65, wspace=0.06, hspace=0.16)
+    grid = fig.add_gridspec(rows, cols)
     axes = []
     for n, k in enumerate(picks):
-        ax = fig.add_subplot(rows, cols, n + 1)
+        ax = fig.add_subplot(grid[n // cols, n % cols], sharex=axes[0] if axes else None,
+                             sharey=axes[0] if axes else None)
         draw_impact_frame(ax, result, impact, frames[k])
         ax.set_xlim(centre[0] - half, centre[0] + half)
         ax.set_ylim(centre[1] - half, centre[1] + half)
         ax.set_aspect("equal", adjustable="box")
-        ax.set_title(f"t = {(frames[k]['t'] - impact['t_start']) * 1e3:.0f} ms", fontsize=9)
+        ax.set_title(f"t = {(frames[k]['t'] - impact['t_start']) * 1e3:.0f} ms", fontsize=9, y=1.0)
         ax.tick_params(labelsize=7)
         ax.grid(True, lw=0.3, color="0.85")
         axes.append(ax)
+    for n, ax in enumerate(axes):
+        below = n + cols < len(axes)  # another panel under this one
+        ax.tick_params(labelbottom=not below, labelleft=n % cols == 0)
     axes[0].set_ylabel("y [m]")
     axes[-1].set_xlabel("x [m]")
     a, b = impact["pair"]
@@ -122,7 +136,8 @@ def impact_figure(result: dict, impact_index: int = 0, *, panels: int = 6, size:
 def compare_figure(first: dict, second: dict, *, every: float = 0.5, labels: tuple = ("A", "B"),
                    size: tuple = (8.0, 6.0), dpi: int = 150) -> Figure:
     """Two runs of the same scene overlaid: solid ``labels[0]``, dashed ``labels[1]``."""
-    fig = Figure(figsize=size, dpi=dpi, layout="constrained")
+    fig = Figure(figsize=size, dpi=dpi)
+    _margins(fig, left=0.75, right=0.15, bottom=0.55, top=0.35)
     ax = fig.add_subplot()
     draw_obstacles(ax, first)
     for result, ls, label in ((first, "-", labels[0]), (second, "--", labels[1])):
@@ -134,11 +149,10 @@ def compare_figure(first: dict, second: dict, *, every: float = 0.5, labels: tup
                 if t <= result["vehicles"][vid]["final"]["t"] + 1e-9:
                     draw_outline(ax, outline_at(result, vid, t), color=color, lw=0.7, ls=ls)
     frame_axes(ax, np.vstack((plan_extent(first), plan_extent(second))))
-    fig.canvas.draw()
     draw_scale_bar(ax)
     draw_north_arrow(ax)
     ax.legend(fontsize=8, loc="best")
-    ax.set_title(f"{labels[0]} (solid) against {labels[1]} (dashed), outlines every {every:g} s", fontsize=10)
+    ax.set_title(f"{labels[0]} (solid) against {labels[1]} (dashed), outlines every {every:g} s", fontsize=10, y=1.0)
     return fig
 
 
@@ -147,7 +161,8 @@ def save_animation(result: dict, path: str | Path, *, every: float = 0.05, fps: 
     from matplotlib.animation import FuncAnimation, PillowWriter
     from matplotlib.patches import Polygon as PolygonPatch
 
-    fig = Figure(figsize=(6.0, 4.5), dpi=dpi, layout="constrained")
+    fig = Figure(figsize=(6.0, 4.5), dpi=dpi)
+    _margins(fig, left=0.65, right=0.12, bottom=0.5, top=0.12)  # fixed: every frame is drawn again
     ax = fig.add_subplot()
     draw_zones(ax, result.get("road", {}).get("zones", []))
     draw_obstacles(ax, result)
