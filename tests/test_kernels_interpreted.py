@@ -67,3 +67,27 @@ def test_load_kernels_loads_every_kernel_an_impact_uses():
     out = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=300)
     assert out.returncode == 0, out.stderr[-2000:]
     assert out.stdout.strip() == "[]"
+
+
+RUN_OUT = """
+import json, sys
+import recon
+result = recon.simulate(recon.load_scene(sys.argv[1]))
+print(json.dumps({vid: v.trajectory for vid, v in result.vehicles.items()}))
+"""
+
+
+def test_interpreted_kernels_give_the_compiled_run_out():
+    """The tire phase and the near-contact test as plain Python: the same trajectories to rest
+    (jammed and locked wheels, drag, driver inputs, the impact between)."""
+    damage = PAPER.with_name("paper_table1_damage.toml")
+    env = dict(os.environ, NUMBA_DISABLE_JIT="1")
+    out = subprocess.run([sys.executable, "-c", RUN_OUT, str(damage)], env=env, capture_output=True, text=True,
+                         timeout=600, check=True)
+    interpreted = json.loads(out.stdout)
+    compiled = recon.simulate(recon.load_scene(damage))
+    assert interpreted.keys() == compiled.vehicles.keys()
+    for vid, vehicle in compiled.vehicles.items():
+        assert len(interpreted[vid]) == len(vehicle.trajectory)
+        for got, want in zip(interpreted[vid], vehicle.trajectory):
+            assert got == pytest.approx(want, rel=1e-9, abs=1e-12)
