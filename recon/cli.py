@@ -101,6 +101,10 @@ def _main(argv: Sequence[str] | None) -> int:
     install_warning_lines()
     args = _parser().parse_args(argv)
     try:
+        if args.command in ("run", "sweep", "fit", "montecarlo"):
+            from recon.compiled import skip_blas_probe
+
+            skip_blas_probe()  # this process is the command's own: numba starts without scipy.linalg
         if args.command in ("run", "sweep", "fit", "montecarlo") and sys.stderr.isatty():
             from recon.compiled import COMPILE_NOTICE, uncached_kernels
 

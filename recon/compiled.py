@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import os
 
-__all__ = ["uncached_kernels", "load_kernels", "COMPILE_NOTICE"]
+__all__ = ["uncached_kernels", "load_kernels", "skip_blas_probe", "COMPILE_NOTICE"]
 
 COMPILE_NOTICE = "recon: compiling the impact kernels for this machine (first run only, about 15 s)"
 
@@ -69,3 +69,29 @@ def load_kernels() -> None:
     gk.ring_signed_area(cut)
     gk.rigid_transform(a, 1.0, 0.0, 0.0, 0.0)
     gk.clean_ring(np.concatenate((ring, ring[:1])), 1e-9)
+
+
+def skip_blas_probe() -> bool:
+    """Start numba without its BLAS probe, in a process of the ``recon`` command only.
+
+    The first kernel a process loads sets up numba's compiler, whose array library asks whether
+    a BLAS is there for ``np.dot`` and the like by importing ``scipy.linalg.cython_blas``: with
+    scipy installed that imports all of scipy.linalg, 0.2-0.4 s of a ``recon run`` that takes
+    about a second. No recon kernel calls BLAS, so the command lets numba find none (the import
+    fails for that one moment; scipy works as usual afterwards). A library user's process is left
+    alone: their own numba code may want BLAS. Returns whether the probe was skipped (False if
+    numba's array library was loaded already).
+    """
+    import sys
+
+    if "numba.np.arraymath" in sys.modules:
+        return False
+    probe = "scipy.linalg.cython_blas"
+    if probe in sys.modules:  # scipy.linalg is loaded already: nothing to gain
+        return False
+    sys.modules[probe] = None  # type: ignore[assignment]  # an import of it raises ImportError
+    try:
+        import numba.np.arraymath  # noqa: F401
+    finally:
+        del sys.modules[probe]
+    return True

@@ -115,6 +115,20 @@ def test_workers_fork_only_from_a_single_threaded_process_on_linux():
         other.join()
 
 
+def test_a_progress_bar_leaves_the_process_single_threaded_so_that_the_pool_forks():
+    """tqdm starts a monitor thread with its first bar (drawn or not); then the pool would spawn
+    its workers, each importing recon and loading the kernels again, instead of forking them."""
+    import subprocess
+    import sys
+
+    script = ("from recon.terminal import progress\nbar = progress(3, 'samples', enabled=False)\nbar.update(3)\n"
+              "bar.close()\nimport threading\nfrom recon.executors import start_method\n"
+              "print(threading.active_count(), start_method())")
+    out = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, check=True).stdout.split()
+    assert out[0] == "1"
+    assert out[1] == ("fork" if sys.platform == "linux" and sys.version_info < (3, 12) else "spawn")
+
+
 def test_a_failing_sample_is_a_row_not_a_crash():
     results = run_all(math.sqrt, [4.0, -1.0], workers=1, progress=False)
     assert results[0] == 2.0 and isinstance(results[1], Failed) and "ValueError" in results[1].reason
