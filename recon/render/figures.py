@@ -13,6 +13,7 @@ from pathlib import Path
 
 import numpy as np
 from matplotlib.figure import Figure
+from matplotlib.ticker import MaxNLocator
 
 from recon.render.data import outline_at, snapshot_times, vehicle_ids, world_outline
 from recon.render.draw import (
@@ -125,6 +126,8 @@ def impact_figure(result: dict, impact_index: int = 0, *, panels: int = 6, size:
     for n, ax in enumerate(axes):
         below = n + cols < len(axes)  # another panel under this one
         ax.tick_params(labelbottom=not below, labelleft=n % cols == 0)
+    for axis in (axes[0].xaxis, axes[0].yaxis):  # shared by every panel; each tick is an artist per panel
+        axis.set_major_locator(MaxNLocator(nbins=4, steps=[1, 2, 2.5, 5, 10]))
     axes[0].set_ylabel("y [m]")
     axes[-1].set_xlabel("x [m]")
     a, b = impact["pair"]
