@@ -101,7 +101,7 @@ def _main(argv: Sequence[str] | None) -> int:
     install_warning_lines()
     args = _parser().parse_args(argv)
     try:
-        if args.command in ("run", "sweep", "fit", "montecarlo"):
+        if args.command in ("sweep", "fit", "montecarlo"):  # (run: after its painter has forked)
             from recon.compiled import skip_blas_probe
 
             skip_blas_probe()  # this process is the command's own: numba starts without scipy.linalg
@@ -146,14 +146,28 @@ def _main(argv: Sequence[str] | None) -> int:
 
 def _run(args: argparse.Namespace) -> int:
     from recon.scene import load_scene
-    from recon.simulation import simulate
 
     with held_warnings():  # a scene at fault is one line: its error, not a library's warning before it
         scene = load_scene(args.scene)
     if args.dt_impact is not None and not (math.isfinite(args.dt_impact) and 0.0 < args.dt_impact <= 0.05):
         raise ReconError(f"--dt-impact: must be in (0, 0.05] s, got {args.dt_impact}")
-    result = simulate(scene, impact_model=args.impact_model, dt_impact=args.dt_impact, tire_model=args.tire_model)
-    path = result.save(args.out, units=args.units, pictures=not args.no_pictures)
+    painter = None
+    if not args.no_pictures:  # the pictures' process starts matplotlib while this one simulates
+        from recon.render.painter import start_painter
+
+        painter = start_painter()
+    try:
+        from recon.compiled import skip_blas_probe
+
+        skip_blas_probe()  # this process is the command's own: numba starts without scipy.linalg
+        from recon.simulation import simulate
+
+        result = simulate(scene, impact_model=args.impact_model, dt_impact=args.dt_impact,
+                          tire_model=args.tire_model)
+        path = result.save(args.out, units=args.units, pictures=not args.no_pictures, painter=painter)
+    finally:
+        if painter is not None:
+            painter.close()
     if args.no_pictures:  # an earlier run's pictures would not show this result
         for name in ("trajectories.png", "impact.png"):
             (path.parent / name).unlink(missing_ok=True)

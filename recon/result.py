@@ -100,12 +100,14 @@ class Result:
         return json.dumps(_finite(self.to_dict()), indent=1, allow_nan=False)
 
     def save(self, directory: str | os.PathLike, *, pictures: bool = True, every: float = 0.5,
-             units: str = "si") -> Path:
+             units: str = "si", painter: Any = None) -> Path:
         """Write ``result.json``, ``trajectories.csv`` and (unless ``pictures=False``)
         ``trajectories.png`` and ``impact.png`` into ``directory``; return the result.json path.
 
         ``units`` (a key of :data:`recon.units.OUTPUT_UNITS`) is the speed unit of
-        ``trajectories.csv``; result.json is SI whatever it is.
+        ``trajectories.csv``; result.json is SI whatever it is. ``painter`` (from
+        :func:`recon.render.painter.start_painter`) draws the pictures in its own process; if it
+        fails they are drawn here.
 
         Every file is written to a temporary name first and renamed only when all are ready, so
         a failure leaves no half-written output.
@@ -118,14 +120,17 @@ class Result:
             staged.append(_stage(out, "result.json", json.dumps(data, indent=1, allow_nan=False)))
             staged.append(_stage(out, "trajectories.csv", trajectories_csv(data, units)))
             if pictures:
-                from recon.render import ImpactRenderer, TrajectoryRenderer
+                jobs = [(name, out / f".{name}.tmp.png", out / name)
+                        for name in ("trajectories.png", "impact.png") if name == "trajectories.png" or data["impacts"]]
+                drawn = painter is not None and painter.render(
+                    data, [(name.split(".")[0], every, tmp) for name, tmp, _ in jobs])
+                if not drawn:
+                    from recon.render import ImpactRenderer, TrajectoryRenderer
 
-                for name, renderer in (("trajectories.png", TrajectoryRenderer()), ("impact.png", ImpactRenderer())):
-                    if name == "impact.png" and not data["impacts"]:
-                        continue
-                    tmp = out / f".{name}.tmp.png"
-                    renderer.render(data, tmp, every=every)
-                    staged.append((tmp, out / name))
+                    renderers = {"trajectories.png": TrajectoryRenderer(), "impact.png": ImpactRenderer()}
+                    for name, tmp, _ in jobs:
+                        renderers[name].render(data, tmp, every=every)
+                staged.extend((tmp, final) for _, tmp, final in jobs)
             for tmp, final in staged:
                 os.replace(tmp, final)
             if pictures and not data["impacts"]:
@@ -133,7 +138,13 @@ class Result:
         except BaseException:
             for tmp, _ in staged:
                 Path(tmp).unlink(missing_ok=True)
+            if pictures:
+                for name in ("trajectories.png", "impact.png"):
+                    (out / f".{name}.tmp.png").unlink(missing_ok=True)
             raise
+        finally:
+            if painter is not None:
+                painter.close()
         return out / "result.json"
 
     # convenience -------------------------------------------------------------------------

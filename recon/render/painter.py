@@ -1,0 +1,126 @@
+"""The pictures of ``recon run`` drawn by a second process while the first one simulates.
+
+A fresh ``recon run`` spends about as long importing matplotlib and drawing its two pictures as
+it spends starting numba and simulating; on a machine with two cores the two can overlap. The
+command forks a *painter* before it starts numba: the child imports matplotlib and draws a
+throw-away text (fonts loaded), then waits for the result's data on a pipe, draws the pictures
+into the temporary files it is given and says so. The parent writes the pictures' files into
+place only when every one is there (the whole output or none, as in-process drawing).
+
+Only where forking is safe (:func:`recon.executors.start_method` says ``fork``: Linux, Python
+before 3.12, one thread); anywhere else, or if the painter fails in any way, the pictures are
+drawn in this process instead, the same pictures.
+"""
+
+from __future__ import annotations
+
+import os
+import sys
+import traceback
+from pathlib import Path
+from typing import Any
+
+__all__ = ["Painter", "start_painter"]
+
+
+def _child(conn: Any) -> None:
+    """The painter: matplotlib ready, then draw what the parent sends, then exit."""
+    try:
+        from matplotlib.backends.backend_agg import FigureCanvasAgg
+        from matplotlib.figure import Figure
+
+        import recon.render.figures  # noqa: F401  (and the drawing functions)
+
+        warm = Figure(figsize=(1, 1), dpi=50)
+        warm.text(0.5, 0.5, "0.5 m/s", fontsize=8)
+        FigureCanvasAgg(warm).draw()
+        conn.send(("ready",))
+        message = conn.recv()
+        if message is None:
+            return
+        data, jobs = message
+        from recon.render import get_renderer
+
+        for name, every, path in jobs:
+            get_renderer(name).render(data, Path(path), every=every)
+        conn.send(("done",))
+    except EOFError:  # the parent has gone: nothing to draw
+        pass
+    except BaseException:  # noqa: BLE001 - any failure is reported, and the parent draws instead
+        try:
+            conn.send(("error", traceback.format_exc()))
+        except OSError:
+            pass
+
+
+class Painter:
+    """A forked child that draws pictures on request (see the module docstring)."""
+
+    def __init__(self, pid: int, conn: Any) -> None:
+        self.pid = pid
+        self.conn = conn
+        self.error: str | None = None
+
+    def render(self, data: dict, jobs: list[tuple[str, float, Path]]) -> bool:
+        """Have the child draw ``jobs`` ``(renderer name, every, path)`` from ``data``; True when
+        every file is written, False (with ``error`` set) if the painter failed."""
+        try:
+            self.conn.send((data, [(name, every, str(path)) for name, every, path in jobs]))
+            while True:
+                reply = self.conn.recv()
+                if reply[0] == "ready":
+                    continue
+                if reply[0] == "done":
+                    return True
+                self.error = reply[1]
+                return False
+        except (EOFError, OSError) as exc:
+            self.error = f"the painter process stopped ({exc})"
+            return False
+        finally:
+            self.close()
+
+    def close(self) -> None:
+        """Let the child go (if it still waits) and reap it."""
+        try:
+            self.conn.send(None)
+        except (OSError, ValueError):
+            pass
+        try:
+            self.conn.close()
+        except OSError:
+            pass
+        try:
+            os.waitpid(self.pid, 0)
+        except ChildProcessError:
+            pass
+        self.pid = 0
+
+
+def start_painter() -> Painter | None:
+    """Fork a painter now (before numba and the simulation), or None where that is not safe."""
+    from recon.executors import start_method
+
+    if start_method() != "fork" or not hasattr(os, "fork"):
+        return None
+    from multiprocessing import Pipe
+
+    parent, child = Pipe()
+    sys.stdout.flush()
+    sys.stderr.flush()
+    pid = os.fork()
+    if pid == 0:  # the painter
+        status = 0
+        try:
+            parent.close()
+            _child(child)
+        except BaseException:  # noqa: BLE001
+            status = 1
+        finally:
+            try:
+                sys.stdout.flush()
+                sys.stderr.flush()
+            finally:
+                os._exit(status)
+    child.close()
+    return Painter(pid, parent)
