@@ -1,6 +1,6 @@
 """The ``recon`` command line: ``run``, ``check``, ``models``, ``render``, ``compare`` (and the
-``sweep``, ``fit`` and ``montecarlo`` commands of :mod:`recon.cli_sweep` and
-:mod:`recon.cli_reconstruct`).
+``sweep``, ``fit``, ``montecarlo``, ``schema``, ``avoid`` and ``validate`` commands of :mod:`recon.cli_sweep`,
+:mod:`recon.cli_reconstruct`, :mod:`recon.cli_schema`, :mod:`recon.cli_avoid` and :mod:`recon.cli_validate`).
 
 Exit status:
 
@@ -76,11 +76,16 @@ def _parser() -> argparse.ArgumentParser:
         add_sweep = None
     if add_sweep is not None:
         add_sweep(sub)
+    from recon.cli_avoid import add_parser as add_avoid
     from recon.cli_reconstruct import add_parsers as add_reconstruct
     from recon.cli_schema import add_parser as add_schema
 
+    from recon.cli_validate import add_parser as add_validate
+
     add_reconstruct(sub)
     add_schema(sub)
+    add_avoid(sub)
+    add_validate(sub)
     return p
 
 
@@ -101,11 +106,11 @@ def _main(argv: Sequence[str] | None) -> int:
     install_warning_lines()
     args = _parser().parse_args(argv)
     try:
-        if args.command in ("sweep", "fit", "montecarlo"):  # (run: after its painter has forked)
+        if args.command in ("sweep", "fit", "montecarlo", "validate"):  # (run: after its painter has forked)
             from recon.compiled import skip_blas_probe
 
             skip_blas_probe()  # this process is the command's own: numba starts without scipy.linalg
-        if args.command in ("run", "sweep", "fit", "montecarlo") and sys.stderr.isatty():
+        if args.command in ("run", "sweep", "fit", "montecarlo", "validate") and sys.stderr.isatty():
             from recon.compiled import COMPILE_NOTICE, uncached_kernels
 
             if uncached_kernels():
@@ -128,10 +133,18 @@ def _main(argv: Sequence[str] | None) -> int:
             from recon.cli_schema import run as run_schema
 
             return run_schema(args)
+        if args.command == "avoid":
+            from recon.cli_avoid import run as run_avoid
+
+            return run_avoid(args)
         if args.command == "sweep":
             from recon.cli_sweep import run as run_sweep
 
             return run_sweep(args)
+        if args.command == "validate":
+            from recon.cli_validate import run as run_validate
+
+            return run_validate(args)
     except ReconError as err:
         print(one_line(err) or type(err).__name__, file=sys.stderr)
         return 2
@@ -169,10 +182,11 @@ def _run(args: argparse.Namespace) -> int:
         if painter is not None:
             painter.close()
     if args.no_pictures:  # an earlier run's pictures would not show this result
-        for name in ("trajectories.png", "impact.png"):
+        for name in ("trajectories.png", "impact.png", "timeline.png"):
             (path.parent / name).unlink(missing_ok=True)
-    pictures = "" if args.no_pictures else f", trajectories.png{', impact.png' if result.impacts else ''}"
-    print(f"wrote {path} (and trajectories.csv{pictures})")
+    pictures = "" if args.no_pictures else \
+        f", trajectories.png{', impact.png' if result.impacts else ''}, timeline.png"
+    print(f"wrote {path} (and trajectories.csv, timeline.csv{pictures})")
     for line in summary_lines(result.to_dict(), args.units):
         print(line)
     for warning in result.warnings:
@@ -193,20 +207,33 @@ def summary_lines(data: dict, units: str = "si") -> list[str]:
         lines.append(f"impact {a}-{b} ({impact['model']}): t = {_num(impact['t_start'], '.3f')}-"
                      f"{_num(impact['t_end'], '.3f')} s, {impact['steps']} steps, ended by {impact['ended_by']}, "
                      f"{_num(impact['energy_dissipated'] / 1e3, '.1f')} kJ dissipated")
+        if impact.get("closing_speed") is not None:
+            e = impact.get("effective_restitution")
+            lines.append(f"  at the impact point: closing {_num(impact['closing_speed'] / per, '.1f')} {unit}, "
+                         f"separation {_num(impact['separation_speed'] / per, '.1f')} {unit}"
+                         + (f", effective restitution {_num(e, '.2f')}" if e is not None else ""))
         for vid in impact["pair"]:
             crushed = _num(impact["crushed_area"].get(vid, 0.0), ".4f")
+            deepest = impact.get("crushed_area_max", {}).get(vid)
+            if deepest is not None and _num(deepest, ".4f") != crushed:  # it sprang back
+                crushed += f" m^2 residual ({_num(deepest, '.4f')} at its deepest)"
+            else:
+                crushed += " m^2"
             if vid not in data["vehicles"]:
                 obstacle = data.get("obstacles", {}).get(vid, {})
                 k = obstacle.get("stiffness")
                 kind = obstacle.get("kind", "obstacle")
                 lines.append(f"  {vid}: rigid obstacle ({kind})" if k is None or not math.isfinite(k) else
-                             f"  {vid}: obstacle ({kind}, k = {k:.4g} N/m^2), crushed {crushed} m^2")
+                             f"  {vid}: obstacle ({kind}, k = {k:.4g} N/m^2), crushed {crushed}")
                 continue
             post = impact["post"][vid]
             lines.append(f"  {vid}: post vx {_num(post['vx'] / per, '+.3f')} {unit}, "
                          f"vy {_num(post['vy'] / per, '+.3f')} {unit}, "
                          f"yaw rate {_num(post['yaw_rate_deg_s'], '+.2f')} deg/s, "
-                         f"delta-v {_num(impact['delta_v'][vid] / per, '.3f')} {unit}, crushed {crushed} m^2")
+                         f"delta-v {_num(impact['delta_v'][vid] / per, '.3f')} {unit}, crushed {crushed}")
+            report = _report_line(impact, vid, unit, per)
+            if report:
+                lines.append(report)
     if not data["impacts"]:
         lines.append("no impact happened within the simulated duration")
     for vid, vehicle in data["vehicles"].items():
@@ -216,6 +243,25 @@ def summary_lines(data: dict, units: str = "si") -> list[str]:
         lines.append(f"{vid}: t = {_num(f['t'], '.2f')} s at ({_num(f['x'], '.2f')}, {_num(f['y'], '.2f')}) m, "
                      f"heading {_num(f['heading_deg'], '.1f')} deg, {state}")
     return lines
+
+
+def _report_line(impact: dict, vid: str, unit: str, per: float) -> str:
+    """``    delta-v 29.2 km/h (long -27.5, lat +9.9); PDOF 20 deg (1 o'clock); EES 24.5 km/h; ...``"""
+    parts = []
+    vector = impact.get("delta_v_vector", {}).get(vid)
+    if vector is not None:
+        parts.append(f"delta-v {_num(math.hypot(*vector) / per, '.1f')} {unit} (longitudinal "
+                     f"{_num(vector[0] / per, '+.1f')}, lateral {_num(vector[1] / per, '+.1f')})")
+    pdof = impact.get("pdof_deg", {}).get(vid)
+    if pdof is not None:
+        parts.append(f"PDOF {_num(pdof, '.0f')} deg ({impact['clock'][vid]} o'clock)")
+    ees = impact.get("ees", {}).get(vid)
+    if ees is not None:
+        parts.append(f"EES {_num(ees / per, '.1f')} {unit}")
+    peak, mean = (impact.get(k, {}).get(vid) for k in ("peak_acceleration_g", "mean_acceleration_g"))
+    if peak is not None and mean is not None:
+        parts.append(f"acceleration peak {_num(peak, '.1f')} g, mean {_num(mean, '.1f')} g")
+    return "    " + "; ".join(parts) if parts else ""
 
 
 def _num(value: float, spec: str) -> str:

@@ -47,8 +47,8 @@ def test_run_without_pictures_writes_the_data_only_and_loads_no_matplotlib(tmp_p
               "print(status, 'matplotlib' in sys.modules)")
     done = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=300)
     assert done.stdout.splitlines()[-1] == "0 False", done.stderr[-2000:]
-    assert done.stdout.splitlines()[0] == f"wrote {out / 'result.json'} (and trajectories.csv)"
-    assert sorted(p.name for p in out.iterdir()) == ["result.json", "trajectories.csv"]
+    assert done.stdout.splitlines()[0] == f"wrote {out / 'result.json'} (and trajectories.csv, timeline.csv)"
+    assert sorted(p.name for p in out.iterdir()) == ["result.json", "timeline.csv", "trajectories.csv"]
 
 
 def test_run_with_the_rigid_model(tmp_path):

@@ -43,10 +43,10 @@ def test_the_painter_draws_the_pictures_this_process_would_draw(tmp_path):
     status, parent_drew, children_left = _run(tmp_path / "painted")
     assert status == 0 and not parent_drew and not children_left  # the child drew them, and is gone
     recon.simulate(recon.load_scene(PAPER)).save(tmp_path / "here")
-    for name in ("result.json", "trajectories.csv", "trajectories.png", "impact.png"):
+    names = ["result.json", "trajectories.csv", "timeline.csv", "trajectories.png", "impact.png", "timeline.png"]
+    for name in names:
         assert (tmp_path / "painted" / name).read_bytes() == (tmp_path / "here" / name).read_bytes(), name
-    assert sorted(p.name for p in (tmp_path / "painted").iterdir()) == sorted(
-        ["result.json", "trajectories.csv", "trajectories.png", "impact.png"])  # no temporary file left
+    assert sorted(p.name for p in (tmp_path / "painted").iterdir()) == sorted(names)  # no temporary file left
 
 
 def test_a_painter_that_fails_leaves_the_pictures_to_this_process(tmp_path):
@@ -56,5 +56,5 @@ def test_a_painter_that_fails_leaves_the_pictures_to_this_process(tmp_path):
     status, parent_drew, children_left = _run(tmp_path / "out", patch)
     assert status == 0 and parent_drew and not children_left
     recon.simulate(recon.load_scene(PAPER)).save(tmp_path / "here")
-    for name in ("trajectories.png", "impact.png"):
+    for name in ("trajectories.png", "impact.png", "timeline.png"):
         assert (tmp_path / "out" / name).read_bytes() == (tmp_path / "here" / name).read_bytes()

@@ -47,7 +47,7 @@ class Seam:
 def _seam_run(monkeypatch, scene, **kw):  # type: ignore[no-untyped-def]
     """``simulate`` with every vehicle's tire model wrapped, so every drive is a velocity_func."""
     made = []
-    original = simulation._tire_models
+    original = simulation.tire_models_of
 
     def wrapped(scene, override):  # type: ignore[no-untyped-def]
         out = {vid: Seam(model) for vid, model in original(scene, override).items()}
@@ -55,7 +55,7 @@ def _seam_run(monkeypatch, scene, **kw):  # type: ignore[no-untyped-def]
         return out
 
     with monkeypatch.context() as m:
-        m.setattr(simulation, "_tire_models", wrapped)
+        m.setattr(simulation, "tire_models_of", wrapped)
         result = recon.simulate(scene, **kw)
     return result, made
 

@@ -29,7 +29,7 @@ from recon.render.draw import (
     vehicle_color,
 )
 
-__all__ = ["trajectories_figure", "impact_figure", "compare_figure", "save_animation", "plan_extent"]
+__all__ = ["trajectories_figure", "impact_figure", "compare_figure", "save_animation", "plan_extent", "fixed_margins"]
 
 
 def plan_extent(result: dict, *, every: float | None = None) -> np.ndarray:
@@ -64,7 +64,7 @@ def _title(result: dict, extra: str = "") -> str:
     return f"{scene.get('name', '')}: {s.get('impact_model', '')} impact, dt {s.get('dt_impact', 0) * 1e3:g} ms{extra}"
 
 
-def _margins(fig: Figure, left: float, right: float, bottom: float, top: float, **grid: float) -> None:
+def fixed_margins(fig: Figure, left: float, right: float, bottom: float, top: float, **grid: float) -> None:
     """Fixed margins in inches (no layout engine: a constrained layout measures every text of the
     figure again at each draw, which cost more than the drawing itself)."""
     w, h = fig.get_size_inches()
@@ -74,7 +74,7 @@ def _margins(fig: Figure, left: float, right: float, bottom: float, top: float, 
 def trajectories_figure(result: dict, *, every: float = 0.5, size: tuple = (8.0, 6.0), dpi: int = 150) -> Figure:
     """The plan view to scale: CG paths, outlines every ``every`` s, first contact (dashed), rest (filled)."""
     fig = Figure(figsize=size, dpi=dpi)
-    _margins(fig, left=0.75, right=0.15, bottom=0.55, top=0.35)
+    fixed_margins(fig, left=0.75, right=0.15, bottom=0.55, top=0.35)
     ax = fig.add_subplot()
     draw_zones(ax, result.get("road", {}).get("zones", []))
     draw_obstacles(ax, result)
@@ -109,7 +109,7 @@ def impact_figure(result: dict, impact_index: int = 0, *, panels: int = 6, size:
     centre = contact.mean(axis=0)
     half = max(3.0, 1.3 * float(np.max(np.abs(contact - centre))) + 2.0)
     # one view for every panel: shared axes, tick labels on the outer panels only (fewer texts to lay out)
-    _margins(fig, left=0.6, right=0.15, bottom=0.5, top=0.65, wspace=0.06, hspace=0.16)
+    fixed_margins(fig, left=0.6, right=0.15, bottom=0.5, top=0.65, wspace=0.06, hspace=0.16)
     grid = fig.add_gridspec(rows, cols)
     axes = []
     for n, k in enumerate(picks):
@@ -140,7 +140,7 @@ def compare_figure(first: dict, second: dict, *, every: float = 0.5, labels: tup
                    size: tuple = (8.0, 6.0), dpi: int = 150) -> Figure:
     """Two runs of the same scene overlaid: solid ``labels[0]``, dashed ``labels[1]``."""
     fig = Figure(figsize=size, dpi=dpi)
-    _margins(fig, left=0.75, right=0.15, bottom=0.55, top=0.35)
+    fixed_margins(fig, left=0.75, right=0.15, bottom=0.55, top=0.35)
     ax = fig.add_subplot()
     draw_obstacles(ax, first)
     for result, ls, label in ((first, "-", labels[0]), (second, "--", labels[1])):
@@ -165,7 +165,7 @@ def save_animation(result: dict, path: str | Path, *, every: float = 0.05, fps: 
     from matplotlib.patches import Polygon as PolygonPatch
 
     fig = Figure(figsize=(6.0, 4.5), dpi=dpi)
-    _margins(fig, left=0.65, right=0.12, bottom=0.5, top=0.12)  # fixed: every frame is drawn again
+    fixed_margins(fig, left=0.65, right=0.12, bottom=0.5, top=0.12)  # fixed: every frame is drawn again
     ax = fig.add_subplot()
     draw_zones(ax, result.get("road", {}).get("zones", []))
     draw_obstacles(ax, result)

@@ -1,6 +1,6 @@
 """The pictures of ``recon run`` drawn by a second process while the first one simulates.
 
-A fresh ``recon run`` spends about as long importing matplotlib and drawing its two pictures as
+A fresh ``recon run`` spends about as long importing matplotlib and drawing its pictures as
 it spends starting numba and simulating; on a machine with two cores the two can overlap. The
 command forks a *painter* before it starts numba: the child imports matplotlib and draws a
 throw-away text (fonts loaded), then waits for the result's data on a pipe, draws the pictures
@@ -39,10 +39,8 @@ def _child(conn: Any) -> None:
         if message is None:
             return
         data, jobs = message
-        from recon.render import get_renderer
-
-        for name, every, path in jobs:
-            get_renderer(name).render(data, Path(path), every=every)
+        for renderer, every, path in jobs:
+            renderer.render(data, Path(path), every=every)
         conn.send(("done",))
     except EOFError:  # the parent has gone: nothing to draw
         pass
@@ -61,11 +59,12 @@ class Painter:
         self.conn = conn
         self.error: str | None = None
 
-    def render(self, data: dict, jobs: list[tuple[str, float, Path]]) -> bool:
-        """Have the child draw ``jobs`` ``(renderer name, every, path)`` from ``data``; True when
-        every file is written, False (with ``error`` set) if the painter failed."""
+    def render(self, data: dict, jobs: list[tuple[Any, float, Path]]) -> bool:
+        """Have the child draw ``jobs`` ``(renderer, every, path)`` from ``data`` (a renderer is a
+        picklable object of the :class:`recon.render.Renderer` seam); True when every file is
+        written, False (with ``error`` set) if the painter failed."""
         try:
-            self.conn.send((data, [(name, every, str(path)) for name, every, path in jobs]))
+            self.conn.send((data, [(renderer, every, str(path)) for renderer, every, path in jobs]))
             while True:
                 reply = self.conn.recv()
                 if reply[0] == "ready":

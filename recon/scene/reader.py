@@ -302,14 +302,20 @@ def read_points(doc: Doc, key: str, value: object, f: Field) -> list[tuple[float
 
 
 def read_rows(doc: Doc, key: str, value: object, f: Field) -> tuple[tuple[float, float, float], ...]:
-    """``inputs``: rows ``[t, steer_deg, brake]``, times strictly increasing."""
+    """``inputs``: rows ``[t, steer_deg, brake]``, times strictly increasing.
+
+    The times lie in ``[f.ge, f.le]`` when the field gives them (pre-impact inputs: t <= 0, seconds
+    before first contact), else in ``[0, MAX_DURATION]``.
+    """
     where = doc.field(key)
     path = doc.file(key)
     if not isinstance(value, list) or not value:
         raise SceneError(path, where, "must be a non-empty array of [t, steer_deg, brake] rows")
     if f.max_items and len(value) > f.max_items:
         raise SceneError(path, where, f"must have at most {f.max_items} rows, got {len(value)}")
-    columns = (Field("t", F.NUMBER, "", unit="s", ge=0.0, le=F.MAX_DURATION),
+    t_lo = 0.0 if f.ge is None else float(f.ge)
+    t_hi = F.MAX_DURATION if f.le is None else float(f.le)
+    columns = (Field("t", F.NUMBER, "", unit="s", ge=t_lo, le=t_hi),
                Field("steer_deg", F.NUMBER, "", unit="deg", abs_le=90.0),
                Field("brake", F.NUMBER, "", ge=0.0, le=1.0))
     rows: list[tuple[float, float, float]] = []
@@ -317,7 +323,13 @@ def read_rows(doc: Doc, key: str, value: object, f: Field) -> tuple[tuple[float,
         name = f"{where}[{i}]"
         if not isinstance(row, list) or len(row) != 3:
             raise SceneError(path, name, "must be a row [t, steer_deg, brake] of three numbers")
-        time, steer, brake = (read_number(doc, key, row[j], columns[j], f"{name}[{j}]") for j in range(3))
+        try:
+            time, steer, brake = (read_number(doc, key, row[j], columns[j], f"{name}[{j}]") for j in range(3))
+        except SceneError as err:
+            if t_hi == 0.0 and err.field == f"{name}[0]" and "must be <= 0" in err.reason:
+                raise SceneError(path, err.field, err.reason + " (pre-impact times are seconds before first "
+                                 "contact, t = 0)") from None
+            raise
         if rows and not time > rows[-1][0]:
             raise SceneError(path, f"{name}[0]", f"times must increase, got {show(row[0])} after {show(rows[-1][0])}")
         rows.append((time, steer, brake))
@@ -359,6 +371,74 @@ def read_free_table(doc: Doc, key: str, value: object) -> dict:
     sub = doc.sub(key, value)
     free = Field(key, F.NUMBER, "", abs_le=1e12)
     return {k: read_number(sub, k, v, free) for k, v in value.items()}
+
+
+def read_numbers(doc: Doc, key: str, value: object, f: Field) -> tuple[float, ...]:
+    """``[a, b, ...]``: ``f.min_items`` .. ``f.max_items`` numbers of field ``f``."""
+    where = doc.field(key)
+    if not isinstance(value, list):
+        raise SceneError(doc.file(key), where, f"must be an array of numbers, got {type_name(value)} {show(value)}")
+    if len(value) < f.min_items:
+        raise SceneError(doc.file(key), where, f"must have at least {f.min_items} numbers, got {len(value)}")
+    if f.max_items and len(value) > f.max_items:
+        raise SceneError(doc.file(key), where, f"must have at most {f.max_items} numbers, got {len(value)}")
+    return tuple(read_number(doc, key, v, f, f"{where}[{i}]") for i, v in enumerate(value))
+
+
+def read_stiffness(doc: Doc, key: str, value: object, f: Field, warnings: list[str] | None = None) -> Any:
+    """``stiffness``: a number k [N/m^2] (a float), or CRASH3 ``{A, B}``, or either per face (a Stiffness).
+
+    A per-face table names every face: ``front``, ``rear`` and ``side`` (or ``left`` and ``right``
+    in place of ``side``); each is a number k or ``{A, B}``.
+    """
+    from recon.scene.model import FaceStiffness, Stiffness
+
+    if not isinstance(value, dict):
+        number = read_number(doc, key, value, f)
+        if warnings is not None:
+            text = typical_warning(doc, key, value, number, f)
+            if text:
+                warnings.append(text)
+        return number
+    sub = doc.sub(key, value)
+
+    def face(t: Doc, k: str | None, raw: object) -> FaceStiffness:
+        if not isinstance(raw, dict):
+            return FaceStiffness(0.0, read_number(t, k, raw, f))  # type: ignore[arg-type]
+        ft = t.sub(k, raw) if k is not None else t
+        ft.check_keys(F.CRASH3.keys, F.CRASH3)
+        if ("A" in raw) != ("B" in raw):
+            given, missing = ("A", "B") if "A" in raw else ("B", "A")
+            raise ft.error(None, f"{given} without {missing}: CRASH3 needs both A [N/m] and B [N/m^2]"
+                           " (or give one number, the area stiffness k)")
+        if not raw:
+            raise ft.error(None, "an empty table: give A [N/m] and B [N/m^2], or one number k")
+        v = read_table(ft, F.CRASH3)
+        return FaceStiffness(float(v["A"]), float(v["B"]))
+
+    if set(value) & {"A", "B"}:
+        return Stiffness.uniform(*_ab(face(sub, None, value)))
+    for k in value:
+        if k not in F.STIFFNESS_FACES:
+            close = difflib.get_close_matches(k, list(F.STIFFNESS_FACES) + ["A", "B"], n=1)
+            hint = f" (did you mean {close[0]!r}?)" if close else ""
+            raise sub.error(k, f"unknown face{hint}; a stiffness table is {{ A, B }} or per face "
+                               f"{{ {', '.join(F.STIFFNESS_FACES)} }}")
+    if "side" in value and ("left" in value or "right" in value):
+        raise sub.error("side", "give side, or left and right, not both")
+    sides = ("side",) if "side" in value or not ("left" in value or "right" in value) else ("left", "right")
+    for k in ("front", "rear") + sides:
+        if k not in value:
+            faces = "front, rear and " + (" and ".join(sides) if sides != ("side",) else "side (or left and right)")
+            raise sub.error(None, f"missing face {k!r}: a per-face stiffness gives {faces}")
+    by_face = {k: face(sub, k, value[k]) for k in value}
+    left = by_face.get("left", by_face.get("side"))
+    right = by_face.get("right", by_face.get("side"))
+    return Stiffness(front=by_face["front"], rear=by_face["rear"], left=left, right=right)  # type: ignore[arg-type]
+
+
+def _ab(face: Any) -> tuple[float, float]:
+    return face.A, face.B
 
 
 # --------------------------------------------------------------------------- tables
@@ -407,6 +487,10 @@ def _read_value(doc: Doc, f: Field, value: object, warnings: list[str] | None) -
         return read_wheel_state(doc, key, value)
     if kind == F.FREE_TABLE:
         return read_free_table(doc, key, value)
+    if kind == F.STIFFNESS:
+        return read_stiffness(doc, key, value, f, warnings)
+    if kind == F.NUMBERS:
+        return read_numbers(doc, key, value, f)
     if kind == F.TABLE:
         if not isinstance(value, dict):
             raise doc.error(key, f"must be a table [{key}], got {type_name(value)}")
