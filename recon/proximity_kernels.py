@@ -27,7 +27,7 @@ import numpy as np
 
 from recon.geometry_kernels import _point_in_ring, _segments_meet, jit, point_segment_distance2
 
-__all__ = ["convex_hull", "reach", "convex_distance", "outline_distance", "outlines_within", "near_contact",
+__all__ = ["convex_hull", "pack_outline", "reach", "convex_distance", "outline_distance", "outlines_within", "near_contact",
            "outlines_apart"]
 
 
@@ -64,6 +64,23 @@ def convex_hull(points: np.ndarray) -> np.ndarray:
     for r in range(m):
         out[r, 0], out[r, 1] = hull[r, 0], hull[r, 1]
     return out
+
+
+@jit
+def pack_outline(outline: np.ndarray, slot: int, hulls: np.ndarray, hull_counts: np.ndarray, outlines: np.ndarray,
+                 counts: np.ndarray) -> tuple[int, float]:
+    """Store an outline and its convex hull in row ``slot`` of the packed arrays (wide enough);
+    returns the hull's vertex count and the outline's reach from the origin (at a hull corner)."""
+    n = outline.shape[0]
+    for r in range(n):
+        outlines[slot, r, 0], outlines[slot, r, 1] = outline[r, 0], outline[r, 1]
+    counts[slot] = n
+    hull = convex_hull(outline)
+    m = hull.shape[0]
+    for r in range(m):
+        hulls[slot, r, 0], hulls[slot, r, 1] = hull[r, 0], hull[r, 1]
+    hull_counts[slot] = m
+    return m, reach(hull)
 
 
 @jit

@@ -61,6 +61,7 @@ RESTING_TIME = 0.02
 NEAR_MARGIN = 0.01
 #: [m] outlines farther apart than this go to no impact model (it would find no overlap)
 OUTLINE_GAP = 1e-6
+_IDENTITY = pymunk.Transform.identity()  #: pymunk takes the hull of the vertices it is given with it
 
 
 @dataclass
@@ -261,10 +262,15 @@ class World:
                                position=np.zeros(2), angle=0.0, velocity=np.zeros(2), yaw_rate=0.0,
                                outline=self.outlines[index])
         body = self.bodies[index]
+        if self._fresh:  # the state read after pymunk's step, before any impulse of this step
+            angle, x, y, vx, vy, w = self._state[self._row_of_index[index]].tolist()
+            position, velocity = np.array((x, y)), np.array((vx, vy))
+        else:
+            position, velocity = np.array(tuple(body.position)), np.array(tuple(body.velocity))
+            angle, w = body.angle, body.angular_velocity
         return Participant(
             id=spec.id, mass=body.mass, yaw_inertia=body.moment, stiffness=spec.stiffness,
-            position=np.array(tuple(body.position)), angle=body.angle, velocity=np.array(tuple(body.velocity)),
-            yaw_rate=body.angular_velocity, outline=self.outlines[index],
+            position=position, angle=angle, velocity=velocity, yaw_rate=w, outline=self.outlines[index],
         )
 
     def state(self, index: int) -> tuple[float, float, float, float, float, float]:
@@ -319,7 +325,6 @@ class World:
         (the broad phase, a hull of the crushed outline: a corner cut off no longer counts), and
         both go to :meth:`near_contact`."""
         outline = np.ascontiguousarray(outline, dtype=np.float64)
-        hull = pk.convex_hull(outline)
         slot = self._slot_of[k]
         if len(outline) > self._outlines.shape[1]:
             for name in ("_hulls", "_outlines"):
@@ -327,16 +332,13 @@ class World:
                 wider = np.zeros((old.shape[0], len(outline), 2))
                 wider[:, :old.shape[1]] = old
                 setattr(self, name, wider)
-        self._hulls[slot, :len(hull)] = hull
-        self._hull_counts[slot] = len(hull)
-        self._outlines[slot, :len(outline)] = outline
-        self._outline_counts[slot] = len(outline)
-        radius = pk.reach(hull)  # the farthest point of an outline is a corner of its hull
+        n, radius = pk.pack_outline(outline, slot, self._hulls, self._hull_counts, self._outlines,
+                                    self._outline_counts)
         if radius > self.radii[k]:  # thinning may move a boundary out by a fraction of a millimetre
             self.radii[k] = radius
             self._radii[slot] = radius
-        if pymunk_too and len(hull) >= 3:
-            self.shapes[k].unsafe_set_vertices([tuple(p) for p in hull.tolist()], pymunk.Transform.identity())
+        if pymunk_too and n >= 3:
+            self.shapes[k].unsafe_set_vertices(self._hulls[slot, :n].tolist(), _IDENTITY)
 
     def _set_outline(self, k: int, outline: np.ndarray) -> None:
         """Entity ``k``'s outline is cut: keep it, and a vehicle's hull with it."""
@@ -382,6 +384,7 @@ class World:
                 raise SimulationError(f"tire force callback failed: {drive.error}")
         self.t += dt
         if touching or self.active or self.resting:
+            self._refresh()  # the participants' state, until an impulse changes a body
             for pair in sorted(touching | set(self.active) | set(self.resting)):
                 self._resolve(pair, dt)
         if self.separated or self.latched:
@@ -477,6 +480,9 @@ class World:
         for k in pair:
             if self.obstacle[k]:
                 poses.append((0.0, 0.0, 0.0))
+            elif self._fresh:
+                angle, x, y = self._state[self._row_of_index[k], :3].tolist()
+                poses.append((x, y, angle))
             else:
                 body = self.bodies[k]
                 x, y = body.position
@@ -612,6 +618,7 @@ class World:
         (:func:`step_normal`), the crush's share (recon.impact_report).
         """
         i, j = pair
+        self._fresh = False  # the bodies change from here on
         impulse = np.asarray(result.impulse, dtype=float)
         jx, jy = impulse.tolist()
         work = normal_work = 0.0
@@ -667,6 +674,7 @@ class World:
         """Move ``pair``'s second body by ``offset`` [m] relative to its first, each by its share
         of the inverse masses (an obstacle does not move): rigid bodies left overlapping."""
         i, j = pair
+        self._fresh = False
         w_i = 0.0 if self.obstacle[i] else 1.0 / self.bodies[i].mass
         w_j = 0.0 if self.obstacle[j] else 1.0 / self.bodies[j].mass
         if w_i + w_j <= 0.0:
