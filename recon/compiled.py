@@ -1,8 +1,9 @@
 """Whether the compiled kernels are in numba's on-disk cache yet (the first run compiles them).
 
-A fresh install spends about 15 s compiling :mod:`recon.impact.crush_kernels` and
-:mod:`recon.geometry_kernels` the first time an impact runs; every later process loads them
-from the cache beside the sources. The command line says so once, on a terminal, instead of
+A fresh install spends about 20 s compiling :mod:`recon.impact.crush_kernels`,
+:mod:`recon.geometry_kernels`, :mod:`recon.vehicle_kernels` and :mod:`recon.proximity_kernels`
+the first time a run needs them; every later process loads them from the cache beside the
+sources. The command line says so once, on a terminal, instead of
 appearing to hang.
 """
 
@@ -12,16 +13,17 @@ import os
 
 __all__ = ["uncached_kernels", "load_kernels", "skip_blas_probe", "COMPILE_NOTICE"]
 
-COMPILE_NOTICE = "recon: compiling the impact kernels for this machine (first run only, about 15 s)"
+COMPILE_NOTICE = "recon: compiling the impact kernels for this machine (first run only, about 20 s)"
 
 
 def _entry_points() -> tuple:
-    from recon import geometry_kernels as gk
+    from recon import geometry_kernels as gk, proximity_kernels as pk, vehicle_kernels as vk
     from recon.impact import crush_kernels as ck
 
     return (ck.split_ring, ck.splice, ck.simplify_kept, ck.impact_plane_angle, ck.impact_point, ck.boundary_chains,
             gk.is_simple_ring, gk.is_clear_ring, gk.clip_ears, gk.ring_signed_area, gk.rigid_transform,
-            gk.clean_ring)
+            gk.clean_ring, vk.tire_phase, vk.all_finite, vk.rest_candidates, pk.near_contact, pk.pack_outline,
+            pk.outlines_apart)
 
 
 def uncached_kernels() -> list[str]:
@@ -69,6 +71,28 @@ def load_kernels() -> None:
     gk.ring_signed_area(cut)
     gk.rigid_transform(a, 1.0, 0.0, 0.0, 0.0)
     gk.clean_ring(np.concatenate((ring, ring[:1])), 1e-9)
+    _load_engine_kernels(a, b)
+
+
+def _load_engine_kernels(a, b) -> None:  # type: ignore[no-untyped-def]
+    """The tire phase's and the engine's kernels, with the argument types the engine gives them."""
+    import numpy as np
+
+    from recon import proximity_kernels as pk, vehicle_kernels as vk
+
+    state = np.zeros((2, 6))
+    rows = np.arange(2, dtype=np.int64)
+    vk.tire_phase(state, np.zeros((0, vk.V_COLUMNS)), np.zeros((0, 4, vk.W_COLUMNS)), np.zeros((0, 3)),
+                  np.zeros((0, vk.Z_COLUMNS)), np.zeros((0, 2)), 0.8, 0.0, 0.005, np.zeros((0, 2)), np.zeros((2, 3)))
+    vk.all_finite(state)
+    vk.rest_candidates(state, rows, np.zeros(2, dtype=np.bool_), 0.02, 0.01, np.zeros(2, dtype=np.int64))
+    hulls, outlines = np.zeros((2, 4, 2)), np.zeros((2, 4, 2))
+    hull_counts, counts = np.zeros(2, dtype=np.int64), np.zeros(2, dtype=np.int64)
+    for slot, ring in enumerate((a, b)):
+        pk.pack_outline(np.ascontiguousarray(ring), slot, hulls, hull_counts, outlines, counts)
+    pk.near_contact(state, rows, np.ones(2), hulls, hull_counts, outlines, counts, np.zeros((0, 3, 2)),
+                    np.zeros((0, 3)), 0.005, 0.01)
+    pk.outlines_apart(np.ascontiguousarray(a), (0.0, 0.0, 0.0), np.ascontiguousarray(b), (5.0, 0.0, 0.0), 1e-6)
 
 
 def skip_blas_probe() -> bool:

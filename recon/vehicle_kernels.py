@@ -8,6 +8,10 @@ numbers bit for bit (``tests/test_tire_phase.py`` checks it on every bundled sce
 reference calls ``math.hypot``, this module calls :func:`py_hypot`, CPython's own algorithm
 (numba's ``math.hypot`` is the C library's, which differs in the last bit about once in 170).
 
+One place where the two may part: a wheel exactly on the edge of a friction zone. shapely's
+``contains_xy`` (the reference) counts the edge as outside; the crossing test here gives either
+side (a point on an edge has measure zero in a run, and no bundled scene meets one).
+
 pymunk integrates the bodies; this module only computes the forces that pymunk's own velocity
 update then uses. pymunk advances the positions first in its step (``cpBodyUpdatePosition``:
 ``p + v dt``, ``a + w dt``), and the reference computes the wheel forces inside the velocity

@@ -71,6 +71,16 @@ def test_outline_distance_is_the_distance_between_concave_outlines():
                                               len(rings[1]), hulls[1], len(hulls[1]), limit) == (distance <= limit)
 
 
+def test_an_outline_inside_another_is_at_distance_zero():
+    """No edge of either comes near the other's, yet one holds the other: they overlap."""
+    big = np.array([[-5.0, -5.0], [5.0, -5.0], [5.0, 5.0], [-5.0, 5.0]])
+    small = np.array([[1.0, 1.0], [1.5, 1.0], [1.5, 1.5], [1.0, 1.5]])
+    for a, b in ((big, small), (small, big)):
+        assert pk.outline_distance(a, 4, b, 4) == 0.0
+        assert pk.outlines_within(a, 4, pk.convex_hull(a), 4, b, 4, pk.convex_hull(b), 4, 0.0)
+        assert not pk.outlines_apart(a, (0.0, 0.0, 0.0), b, (0.0, 0.0, 0.0), 1e-6)
+
+
 def test_outlines_apart_agrees_with_shapely_on_concave_outlines():
     rng = random.Random(3)
     for _ in range(500):

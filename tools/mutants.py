@@ -57,6 +57,8 @@ LAW_TESTS = (
     "tests/test_law_impact_end_and_tires.py",
     "tests/test_law_split_mu.py",
     "tests/test_law_wheel_forces.py",
+    "tests/test_tire_phase.py",
+    "tests/test_near_contact.py",
     "tests/test_impact_laws.py",
     "tests/test_crash3_restitution.py",
     "tests/test_paper_findings.py",
@@ -88,6 +90,7 @@ CRUSH, INC, RIGID, CONTACT = "recon/impact/crush.py", "recon/impact/incremental.
 CRASH3, UNLOADING = "recon/impact/crash3.py", "recon/impact/restitution.py"
 KERNELS, VEHICLE, TIRES = "recon/impact/crush_kernels.py", "recon/vehicle.py", "recon/tires/models.py"
 WORLD, DRIVE, DAMAGE, FIT = "recon/engine/world.py", "recon/engine/tires.py", "recon/damage.py", "recon/reconstruct.py"
+PHASE, NEAR = "recon/vehicle_kernels.py", "recon/proximity_kernels.py"
 
 MUTANTS: tuple[Mutant, ...] = (
     # --- the crush model's pure functions (recon/impact/crush.py) -------------------------------
@@ -250,7 +253,7 @@ MUTANTS: tuple[Mutant, ...] = (
     _m("M63", DRIVE, "the wheel forces applied at the CG (no yaw moment from the tires)",
        ("body.apply_force_at_local_point(force, point)", "body.apply_force_at_local_point(force, (0.0, 0.0))")),
     _m("M64", DRIVE, "the CG acceleration never fed to the load transfer",
-       ("self.accel = (fx / body.mass, fy / body.mass)", "self.accel = (0.0, 0.0)")),
+       ("self._accel = (fx / body.mass, fy / body.mass)", "self._accel = (0.0, 0.0)")),
     # --- damage and reconstruction ----------------------------------------------------------------
     _m("M65", DAMAGE, "the auto rule never jams a wheel",
        ("if d <= jam_distance:", "if d < 0.0:")),
@@ -294,6 +297,51 @@ MUTANTS: tuple[Mutant, ...] = (
        ("        state.compression_impulse += j_n\n", "        state.compression_impulse += j_n if state.phase == COMPRESSION else 0.0\n")),
     _m("M82", CRASH3, "the face rule takes the farthest side of the box instead of the nearest",
        ("    return min(FACES, key=lambda f: gaps[f])", "    return max(FACES, key=lambda f: gaps[f])")),
+    # --- the compiled tire phase (recon/vehicle_kernels.py): the vehicle model's bugs again ----------
+    _m("M83", PHASE, "compiled: the slip angle with the wrong sign (the tires push the slip on)",
+       ("alpha = math.atan2(wy, abs(wx))", "alpha = math.atan2(-wy, abs(wx))")),
+    _m("M84", PHASE, "compiled: the yaw rate's contribution to the contact-patch velocity with the wrong sign",
+       ("ux, uy = vbx - yaw_rate * py, vby + yaw_rate * px", "ux, uy = vbx + yaw_rate * py, vby - yaw_rate * px")),
+    _m("M85", PHASE, "compiled: no rolling resistance on free wheels",
+       ("fx -= direction * (brake * limit + rolling * load)", "fx -= direction * (brake * limit + 0.0 * load)")),
+    _m("M86", PHASE, "compiled: a wheel's friction limit without the road's mu",
+       ("        limit = mu * load\n", "        limit = load\n")),
+    _m("M87", PHASE, "compiled: braking and cornering forces not kept inside the friction circle",
+       ("room = math.sqrt(_max(limit * limit - fx * fx, 0.0))", "room = limit")),
+    _m("M88", PHASE, "compiled: longitudinal load transfer the wrong way (braking loads the rear axle)",
+       ("axle = -0.5 * mh * accel_x / vehicle[V_WHEELBASE]", "axle = 0.5 * mh * accel_x / vehicle[V_WHEELBASE]")),
+    _m("M89", PHASE, "compiled: no limit on a wheel force that reverses its slip within a step",
+       ("    limit = mass * abs(velocity) / dt\n", "    limit = math.inf\n")),
+    _m("M90", PHASE, "compiled: the wheel forces applied at the CG (no yaw moment from the tires)",
+       ("gpx, gpy = ta * px + tc * py + tx, tb * px + td * py + ty", "gpx, gpy = tx, ty")),
+    _m("M91", PHASE, "compiled: the CG acceleration never fed to the load transfer",
+       ("            accel[v, 0] = bx / vehicle[V_MASS]\n            accel[v, 1] = by / vehicle[V_MASS]\n",
+        "            accel[v, 0] = 0.0\n            accel[v, 1] = 0.0\n")),
+    _m("M92", PHASE, "compiled: the after-impact body drag pushing along the velocity",
+       ("drag_x, drag_y = -magnitude * vx / speed, -magnitude * vy / speed",
+        "drag_x, drag_y = magnitude * vx / speed, magnitude * vy / speed")),
+    _m("M93", PHASE, "compiled: driver inputs held step-wise instead of interpolated linearly",
+       ("f = (t - inputs[a, 0]) / (inputs[b, 0] - inputs[a, 0])", "f = 0.0")),
+    _m("M94", PHASE, "compiled: the linear tire never saturating at mu Fz",
+       ("        if magnitude <= limit:\n            return -fx, -fy\n", "        if True:\n            return -fx, -fy\n")),
+    _m("M95", PHASE, "compiled: the Magic Formula's curvature factor E ignored",
+       ("shape = math.sin(p[1] * math.atan(bx - p[2] * (bx - math.atan(bx))))", "shape = math.sin(p[1] * math.atan(bx))")),
+    _m("M96", PHASE, "compiled: Dugoff's lambda without the (1 - s) factor",
+       ("lam = limit * rolling / (2.0 * r)", "lam = limit / (2.0 * r)")),
+    _m("M97", PHASE, "compiled: the pose of the forces before pymunk's position update, not after",
+       ("        x = x0 + (vx + 0.0) * dt\n        y = y0 + (vy + 0.0) * dt\n        angle = a0 + (w + 0.0) * dt\n",
+        "        x = x0\n        y = y0\n        angle = a0\n")),
+    _m("M98", PHASE, "compiled: a braked wheel held by its brake whatever the sliding (|v_x| <= b |v| dropped)",
+       ("(brake > 0.0 and abs(wx) <= brake * speed)", "(brake > 0.0)")),
+    # --- the near-contact test (recon/proximity_kernels.py) ------------------------------------------
+    _m("M99", NEAR, "near contact: the bodies' spin left out of how fast they can approach",
+       ("reach = math.sqrt(dvx * dvx + dvy * dvy) + spin_i + abs(state[rj, 5]) * radii[j]",
+        "reach = math.sqrt(dvx * dvx + dvy * dvy)")),
+    _m("M100", NEAR, "near contact: only the 1 cm margin, not the step's approach",
+       ("            allowed = reach * horizon + margin\n", "            allowed = margin\n")),
+    _m("M101", NEAR, "outlines far apart when one holds the other (the containment test dropped)",
+       ("    if _point_in_ring(a[0, 0], a[0, 1], b[:nb]) or _point_in_ring(b[0, 0], b[0, 1], a[:na]):\n        return 0.0\n",
+        "")),
 )
 
 

@@ -487,7 +487,8 @@ class World:
                 body = self.bodies[k]
                 x, y = body.position
                 poses.append((x, y, body.angle))
-        return pk.outlines_apart(self.outlines[pair[0]], poses[0], self.outlines[pair[1]], poses[1], OUTLINE_GAP)
+        a, b = (np.ascontiguousarray(self.outlines[k], dtype=np.float64) for k in pair)
+        return pk.outlines_apart(a, poses[0], b, poses[1], OUTLINE_GAP)
 
     def _resolve(self, pair: tuple[int, int], dt: float) -> None:
         i, j = pair
