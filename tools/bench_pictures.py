@@ -1,5 +1,6 @@
-"""What the pictures of ``recon run`` cost: ``trajectories.png`` and ``impact.png`` of the paper
-scene (and of the damage scene), drawn from the result's data as ``recon run`` draws them.
+"""What the pictures of ``recon run`` cost: ``trajectories.png``, ``impact.png`` and
+``timeline.png`` of the paper scene (and of the damage scene), drawn from the result's data as
+``recon run`` draws them (a tree without the timeline picture is measured without it).
 
 In process, after a first drawing (fonts and caches warm): the whole render of each picture,
 best of ``--repeat``, split into building the figure, drawing it (Agg) and encoding the PNG.
@@ -34,8 +35,16 @@ out = {}
 with tempfile.TemporaryDirectory() as tmp:
     for name in scenes:
         data = recon.result._finite(recon.simulate(recon.load_scene(f"scenes/{name}.toml")).to_dict())
-        for picture, renderer, build in (("trajectories", TrajectoryRenderer(), lambda: figures.trajectories_figure(data)),
-                                         ("impact", ImpactRenderer(), lambda: figures.impact_figure(data))):
+        pictures = [("trajectories", TrajectoryRenderer(), lambda: figures.trajectories_figure(data)),
+                    ("impact", ImpactRenderer(), lambda: figures.impact_figure(data))]
+        try:
+            from recon.render import TimelineRenderer
+            from recon.render.timeline_plot import timeline_figure
+        except ImportError:
+            pass
+        else:
+            pictures.append(("timeline", TimelineRenderer(), lambda: timeline_figure(data)))
+        for picture, renderer, build in pictures:
             path = Path(tmp) / f"{picture}.png"
             renderer.render(data, path)  # warm
             best = {"render": 1e9, "build": 1e9, "draw": 1e9}
@@ -64,6 +73,12 @@ with tempfile.TemporaryDirectory() as tmp:
     from recon.render import ImpactRenderer, TrajectoryRenderer
     TrajectoryRenderer().render(data, Path(tmp) / "trajectories.png")
     ImpactRenderer().render(data, Path(tmp) / "impact.png")
+    try:
+        from recon.render import TimelineRenderer
+    except ImportError:
+        pass
+    else:
+        TimelineRenderer().render(data, Path(tmp) / "timeline.png")
     print(json.dumps({"cold": time.perf_counter() - t0}))
 """
 
@@ -91,14 +106,14 @@ def main() -> None:
                 print(f"  {key:34s} render {m['render'] * 1e3:6.1f} ms (build {m['build'] * 1e3:5.1f}, "
                       f"draw {m['draw'] * 1e3:6.1f}), {m['bytes'] / 1024:.0f} kB")
             total = sum(m["render"] for k, m in warm[t.label].items() if k.startswith("paper_table1:"))
-            print(f"  both pictures of the paper scene: {total * 1e3:.1f} ms; in a fresh process, with importing "
+            print(f"  every picture of the paper scene: {total * 1e3:.1f} ms; in a fresh process, with importing "
                   f"matplotlib: {cold[t.label] * 1e3:.0f} ms")
         if base is not None:
             for key in warm[new.label]:
                 print(f"cheaper by {warm[base.label][key]['render'] / warm[new.label][key]['render']:.1f}x: {key}")
             a = sum(m["render"] for k, m in warm[new.label].items() if k.startswith("paper_table1:"))
             b = sum(m["render"] for k, m in warm[base.label].items() if k.startswith("paper_table1:"))
-            print(f"cheaper by {b / a:.1f}x: both pictures of the paper scene, in process; "
+            print(f"cheaper by {b / a:.1f}x: every picture of the paper scene, in process; "
                   f"{cold[base.label] / cold[new.label]:.1f}x in a fresh process")
     print(load_average())
 

@@ -12,6 +12,7 @@ import numpy as np
 from matplotlib.axes import Axes
 from matplotlib.lines import Line2D
 from matplotlib.patches import FancyArrow, Polygon as PolygonPatch
+from matplotlib.ticker import MaxNLocator
 
 from recon.render.data import (
     body_outline_at,
@@ -273,6 +274,8 @@ def frame_axes(ax: Axes, points: np.ndarray, margin: float = 0.08, box_aspect: f
     ax.set_xlabel("x [m]")
     ax.set_ylabel("y [m]")
     ax.grid(True, lw=0.3, color="0.85")
+    for axis in (ax.xaxis, ax.yaxis):  # at most six ticks a side: each is an artist, and the scale bar gives the size
+        axis.set_major_locator(MaxNLocator(nbins=6, steps=[1, 2, 2.5, 5, 10]))
 
 
 def draw_impact_frame(ax: Axes, result: dict, impact: dict, frame: dict, *, path_upto: bool = True) -> dict:
