@@ -144,9 +144,9 @@ class Result:
             if pictures:
                 from recon.render import ImpactRenderer, TimelineRenderer, TrajectoryRenderer
 
-                jobs = [(renderer, out / f".{name}.tmp.png", out / name)
-                        for name, renderer in (("trajectories.png", TrajectoryRenderer()),
-                                               ("impact.png", ImpactRenderer()),
+                jobs = [(renderer, out / f".{name}.tmp.png", out / name)  # (the painter draws the first
+                        for name, renderer in (("impact.png", ImpactRenderer()),  # apart: the dearest one)
+                                               ("trajectories.png", TrajectoryRenderer()),
                                                ("timeline.png", TimelineRenderer(units=units)))
                         if name != "impact.png" or data["impacts"]]
                 drawn = painter is not None and painter.render(data, [(r, every, tmp) for r, tmp, _ in jobs])

@@ -3,8 +3,9 @@
 A fresh ``recon run`` spends about as long importing matplotlib and drawing its pictures as
 it spends starting numba and simulating; on a machine with two cores the two can overlap. The
 command forks a *painter* before it starts numba: the child imports matplotlib and draws a
-throw-away text (fonts loaded), then waits for the result's data on a pipe, draws the pictures
-into the temporary files it is given and says so. The parent writes the pictures' files into
+throw-away figure (fonts and caches loaded), then waits for the result's data on a pipe, draws
+the pictures into the temporary files it is given (the first of them in a process of its own
+meanwhile, so that both cores draw while the parent waits) and says so. The parent writes the pictures' files into
 place only when every one is there (the whole output or none, as in-process drawing).
 
 Only where forking is safe (:func:`recon.executors.start_method` says ``fork``: Linux, Python
@@ -23,24 +24,62 @@ from typing import Any
 __all__ = ["Painter", "start_painter"]
 
 
+def _warm_up() -> None:
+    """Draw a throw-away figure like the real ones (axes, ticks, grid, legend, titles, the text
+    sizes they use): the first drawing of a process fills matplotlib's caches."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+
+    import recon.render.figures  # noqa: F401  (and the drawing functions)
+    import recon.render.timeline_plot  # noqa: F401
+
+    fig = Figure(figsize=(3, 2), dpi=50)
+    ax = fig.add_subplot()
+    ax.plot([0.0, 1.0], [0.0, 1.0], label="v1")
+    ax.plot([0.5], [0.5], marker="o", ls="none")
+    ax.grid(True, lw=0.3)
+    ax.set_title("t = 0 ms", fontsize=9, y=1.0)
+    ax.set_xlabel("x [m]")
+    ax.tick_params(labelsize=7)
+    ax.annotate("2.85 m/s", (0.5, 0.5), fontsize=7)
+    ax.legend(loc="best", fontsize=8, title="outlines", title_fontsize=7)
+    fig.suptitle("recon", fontsize=10)
+    FigureCanvasAgg(fig).draw()
+
+
+def _draw(data: dict, jobs: list) -> None:
+    """Draw ``jobs`` (renderer, every, path); with more than one, the first in a second forked
+    process at the same time (the parent waits meanwhile: both cores draw)."""
+    helper = None
+    if len(jobs) > 1:
+        helper = os.fork()
+        if helper == 0:  # draws the first picture, says so by its exit status
+            status = 1
+            try:
+                renderer, every, path = jobs[0]
+                renderer.render(data, Path(path), every=every)
+                status = 0
+            finally:
+                os._exit(status)
+        jobs = jobs[1:]
+    for renderer, every, path in jobs:
+        renderer.render(data, Path(path), every=every)
+    if helper is not None:
+        _, status = os.waitpid(helper, 0)
+        if status != 0:
+            raise RuntimeError(f"the painter's helper process failed (status {status})")
+
+
 def _child(conn: Any) -> None:
     """The painter: matplotlib ready, then draw what the parent sends, then exit."""
     try:
-        from matplotlib.backends.backend_agg import FigureCanvasAgg
-        from matplotlib.figure import Figure
-
-        import recon.render.figures  # noqa: F401  (and the drawing functions)
-
-        warm = Figure(figsize=(1, 1), dpi=50)
-        warm.text(0.5, 0.5, "0.5 m/s", fontsize=8)
-        FigureCanvasAgg(warm).draw()
+        _warm_up()
         conn.send(("ready",))
         message = conn.recv()
         if message is None:
             return
         data, jobs = message
-        for renderer, every, path in jobs:
-            renderer.render(data, Path(path), every=every)
+        _draw(data, jobs)
         conn.send(("done",))
     except EOFError:  # the parent has gone: nothing to draw
         pass
