@@ -19,6 +19,7 @@ from recon.pre_impact import Plan, plan_pre_impact, pre_impact_record
 from recon.tires import get_tire_model
 from recon.result import ImpactResult, Result, VehicleResult
 from recon.scene.model import Scene
+from recon.scene.provenance import vehicle_inputs
 
 __all__ = ["simulate"]
 
@@ -137,6 +138,8 @@ def simulate(
             wheel_states=world.wheel_history[k],
             outline_history=[[t, o.tolist()] for t, o in history[k]],
             pre_impact=pre_impact_record(plan.vehicles[spec.id]) if plan and spec.id in plan.vehicles else None,
+            inputs=vehicle_inputs(scene.vehicle(spec.id),
+                                  placed=scene.placement is not None and scene.placement.striking == spec.id),
         )
     impacts = [_impact_result(i, world, scene.road.gravity, regained.get(id(i), {}))
                for i in sorted(world.finished, key=lambda i: (i.t_start, i.pair))]
@@ -144,14 +147,17 @@ def simulate(
 
     warnings = run_warnings(scene, impacts, vehicles, {world.entities[k].id: world.original_outlines[k]
                                                        for k in world.vehicle_indices},
-                            duration=t_max, end_is_rest=not stop_after_impact)
+                            duration=t_max, end_is_rest=not stop_after_impact,
+                            obstacles={world.entities[k].id: world.outlines[k] for k in range(len(world.entities))
+                                       if world.obstacle[k]})
     obstacles = {world.entities[k].id: {"kind": world.entities[k].kind,
                                         "stiffness": world.entities[k].stiffness,
                                         "outline": world.original_outlines[k].tolist(),
                                         "outline_final": world.outlines[k].tolist()}
                  for k in range(len(world.entities)) if world.obstacle[k]}
     return Result(
-        scene={"name": scene.name, "path": scene.path, "sha256": scene.sha256, "inputs": dict(scene.inputs)},
+        scene={"name": scene.name, "description": scene.description, "path": scene.path, "sha256": scene.sha256,
+               "inputs": dict(scene.inputs), "document": scene.document},
         obstacles=obstacles,
         road={"mu": scene.road.mu, "gravity": scene.road.gravity,
               "zones": [{"polygon": [list(p) for p in z.polygon], "mu": z.mu, "name": z.name}

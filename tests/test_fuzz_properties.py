@@ -7,8 +7,8 @@ scale. Every law is its own test case over the same examples: ``test_generated_s
 is parametrized by the law, derandomized (the same examples on every run and machine), and the
 outcome of each scene is cached, so each scene is simulated once for all the laws.
 
-The laws that recon breaks on these examples are ``xfail(strict=False)``, each naming its
-issue 11 item; remove the mark once the item is fixed. Three scenes that tools/fuzz.py found
+A law that recon breaks on these examples is marked ``xfail(strict=False)`` naming its issue
+(``_xfail``), and the mark goes once it is fixed; none is today. Three scenes that tools/fuzz.py found
 breaking a law on recon 0.1 (``tests/data/fuzz/``) are run first, as explicit examples.
 
 Examples per test: ``RECON_FUZZ_EXAMPLES`` (default below, sized for the CI budget); setting it
@@ -106,8 +106,7 @@ LAW_CASES = [
     "double_record",  # fixed by a-physics (bd53f9e)
     "overlap",  # fixed by a-physics (84128a3)
     "invalid_outline",  # fixed by a-physics (e2f75f6)
-    pytest.param("tunnel", marks=_xfail("Tunnelling: no body may pass through an obstacle (still: a 1 m block at "
-                                        "26 m/s through a soft 0.39 m wall, tests/data/fuzz/tunnel_fuzz_short_0046.toml)")),
+    "tunnel",  # fixed: a crush past the CG warns, and the law follows surviving material (recon.testing.laws)
     "outline_vertices",  # fixed by a-physics (ae0e458)
     "oversize",  # fixed by a-physics (ae0e458)
 ]
@@ -138,10 +137,7 @@ def test_generated_scenes_obey(law: str, document: dict) -> None:
 
 FREE_CASES = [
     "momentum",
-    pytest.param("angular_momentum", marks=_xfail(
-        "Rigid bodies interpenetrate: its fix moves overlapping bodies apart by positions alone "
-        "(World._separate, 84128a3), which keeps the centre of mass but not the angular momentum "
-        "(up to 0.7 % of it in 62 of 142 free rigid runs of tools/fuzz.py --scenes 1000 --seed 1)")),
+    "angular_momentum",  # fixed: the rigid contact acts by impulse pairs only (recon.impact.resting_contact)
     "energy_gain",
 ]
 
