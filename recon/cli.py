@@ -45,6 +45,8 @@ def _parser() -> argparse.ArgumentParser:
     run.add_argument("--impact-model", metavar="M", help="impact model name (default: the scene's [impact] model)")
     run.add_argument("--dt-impact", type=float, metavar="S", help="impact time step in seconds (default: the scene's)")
     run.add_argument("--tire-model", metavar="T", help="tire model for every vehicle (default: each vehicle's tire_model)")
+    run.add_argument("--no-pictures", action="store_true",
+                     help="write result.json and trajectories.csv only (no PNGs: matplotlib is not loaded)")
     run.add_argument("--units", choices=tuple(OUTPUT_UNITS), default="si",
                      help="speed unit of the printed summary and of trajectories.csv (whose columns then carry it, "
                           "e.g. vx_kmh): si (m/s, the default), kmh or mph; result.json is always SI")
@@ -107,6 +109,10 @@ def _main(argv: Sequence[str] | None) -> int:
     install_warning_lines()
     args = _parser().parse_args(argv)
     try:
+        if args.command in ("sweep", "fit", "montecarlo", "validate"):  # (run: after its painter has forked)
+            from recon.compiled import skip_blas_probe
+
+            skip_blas_probe()  # this process is the command's own: numba starts without scipy.linalg
         if args.command in ("run", "sweep", "fit", "montecarlo", "validate") and sys.stderr.isatty():
             from recon.compiled import COMPILE_NOTICE, uncached_kernels
 
@@ -160,16 +166,34 @@ def _main(argv: Sequence[str] | None) -> int:
 
 def _run(args: argparse.Namespace) -> int:
     from recon.scene import load_scene
-    from recon.simulation import simulate
 
     with held_warnings():  # a scene at fault is one line: its error, not a library's warning before it
         scene = load_scene(args.scene)
     if args.dt_impact is not None and not (math.isfinite(args.dt_impact) and 0.0 < args.dt_impact <= 0.05):
         raise ReconError(f"--dt-impact: must be in (0, 0.05] s, got {args.dt_impact}")
-    result = simulate(scene, impact_model=args.impact_model, dt_impact=args.dt_impact, tire_model=args.tire_model)
-    path = result.save(args.out, units=args.units)
-    print(f"wrote {path} (and trajectories.csv, timeline.csv, trajectories.png"
-          f"{', impact.png' if result.impacts else ''}, timeline.png)")
+    painter = None
+    if not args.no_pictures:  # the pictures' process starts matplotlib while this one simulates
+        from recon.render.painter import start_painter
+
+        painter = start_painter()
+    try:
+        from recon.compiled import skip_blas_probe
+
+        skip_blas_probe()  # this process is the command's own: numba starts without scipy.linalg
+        from recon.simulation import simulate
+
+        result = simulate(scene, impact_model=args.impact_model, dt_impact=args.dt_impact,
+                          tire_model=args.tire_model)
+        path = result.save(args.out, units=args.units, pictures=not args.no_pictures, painter=painter)
+    finally:
+        if painter is not None:
+            painter.close()
+    if args.no_pictures:  # an earlier run's pictures would not show this result
+        for name in ("trajectories.png", "impact.png", "timeline.png"):
+            (path.parent / name).unlink(missing_ok=True)
+    pictures = "" if args.no_pictures else \
+        f", trajectories.png{', impact.png' if result.impacts else ''}, timeline.png"
+    print(f"wrote {path} (and trajectories.csv, timeline.csv{pictures})")
     for line in summary_lines(result.to_dict(), args.units):
         print(line)
     for warning in result.warnings:

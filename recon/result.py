@@ -121,13 +121,15 @@ class Result:
         return json.dumps(_finite(self.to_dict()), indent=1, allow_nan=False)
 
     def save(self, directory: str | os.PathLike, *, pictures: bool = True, every: float = 0.5,
-             units: str = "si") -> Path:
+             units: str = "si", painter: Any = None) -> Path:
         """Write ``result.json``, ``trajectories.csv``, ``timeline.csv`` and (unless
         ``pictures=False``) ``trajectories.png``, ``impact.png`` and ``timeline.png`` into
         ``directory``; return the result.json path.
 
         ``units`` (a key of :data:`recon.units.OUTPUT_UNITS`) is the speed unit of
         ``trajectories.csv``, ``timeline.csv`` and ``timeline.png``; result.json is SI whatever it is.
+        ``painter`` (from :func:`recon.render.painter.start_painter`) draws the pictures in its own
+        process; if it fails they are drawn here.
 
         Every file is written to a temporary name first and renamed only when all are ready, so
         a failure leaves no half-written output.
@@ -145,13 +147,16 @@ class Result:
             if pictures:
                 from recon.render import ImpactRenderer, TimelineRenderer, TrajectoryRenderer
 
-                for name, renderer in (("trajectories.png", TrajectoryRenderer()), ("impact.png", ImpactRenderer()),
-                                       ("timeline.png", TimelineRenderer(units=units))):
-                    if name == "impact.png" and not data["impacts"]:
-                        continue
-                    tmp = out / f".{name}.tmp.png"
-                    renderer.render(data, tmp, every=every)
-                    staged.append((tmp, out / name))
+                jobs = [(renderer, out / f".{name}.tmp.png", out / name)  # (the painter draws the first
+                        for name, renderer in (("impact.png", ImpactRenderer()),  # apart: the dearest one)
+                                               ("trajectories.png", TrajectoryRenderer()),
+                                               ("timeline.png", TimelineRenderer(units=units)))
+                        if name != "impact.png" or data["impacts"]]
+                drawn = painter is not None and painter.render(data, [(r, every, tmp) for r, tmp, _ in jobs])
+                if not drawn:
+                    for renderer, tmp, _ in jobs:
+                        renderer.render(data, tmp, every=every)
+                staged.extend((tmp, final) for _, tmp, final in jobs)
             for tmp, final in staged:
                 os.replace(tmp, final)
             if pictures and not data["impacts"]:
@@ -159,7 +164,13 @@ class Result:
         except BaseException:
             for tmp, _ in staged:
                 Path(tmp).unlink(missing_ok=True)
+            if pictures:
+                for name in ("trajectories.png", "impact.png", "timeline.png"):
+                    (out / f".{name}.tmp.png").unlink(missing_ok=True)
             raise
+        finally:
+            if painter is not None:
+                painter.close()
         return out / "result.json"
 
     # convenience -------------------------------------------------------------------------

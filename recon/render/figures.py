@@ -13,6 +13,7 @@ from pathlib import Path
 
 import numpy as np
 from matplotlib.figure import Figure
+from matplotlib.ticker import MaxNLocator
 
 from recon.render.data import outline_at, snapshot_times, vehicle_ids, world_outline
 from recon.render.draw import (
@@ -65,6 +66,13 @@ def _title(result: dict, extra: str = "") -> str:
     return f"{scene.get('name', '')}: {s.get('impact_model', '')} impact, dt {s.get('dt_impact', 0) * 1e3:g} ms{extra}"
 
 
+def fixed_margins(fig: Figure, left: float, right: float, bottom: float, top: float, **grid: float) -> None:
+    """Fixed margins in inches (no layout engine: a constrained layout measures every text of the
+    figure again at each draw, which cost more than the drawing itself)."""
+    w, h = fig.get_size_inches()
+    fig.subplots_adjust(left=left / w, right=1.0 - right / w, bottom=bottom / h, top=1.0 - top / h, **grid)
+
+
 def _delta_v_tips(result: dict, seconds: float) -> np.ndarray:
     """The tips of the delta-V arrows (:func:`recon.render.draw.draw_impact_arrows`), for the frame."""
     from recon.render.data import state_at
@@ -98,24 +106,29 @@ def trajectories_figure(result: dict, *, every: float = 0.5, size: tuple = (8.0,
     contact (dashed), rest (filled) or still moving (open, with an arrow of the velocity), the
     delta-V of each vehicle at each impact (an arrow labelled with its PDOF), every impact's
     start when there are several, obstacles (at a visible minimum size) and zones."""
-    fig = Figure(figsize=size, dpi=dpi, layout="constrained")
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+
+    fig = Figure(figsize=size, dpi=dpi)
     ax = fig.add_subplot()
     draw_zones(ax, result.get("road", {}).get("zones", []))
     artists = draw_trajectories(ax, result, every=every)
     arrow_seconds = 0.25
-    frame_axes(ax, np.vstack((plan_extent(result, every=every), _delta_v_tips(result, arrow_seconds))))
-    x0, x1 = ax.get_xlim()
-    draw_obstacles(ax, result, span=x1 - x0)
     title = f"outlines every {every:g} s, labelled with their time; dashed: first contact; filled: at rest"
     if any(a["moving"] for a in artists.values()):
         title += f"\nopen, with arrow: still moving at the end (arrow: {every:g} s of travel)"
     if result.get("impacts"):
         title += f"\nblack-edged arrows: each vehicle's ΔV at each impact ({arrow_seconds:g} s of travel), with its PDOF"
-    ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.1), ncols=min(3, max(1, len(artists))), fontsize=8,
-              title=title, title_fontsize=7, framealpha=0.9)
-    ax.set_title(_title(result), fontsize=10)
-    # the labels' sizes are estimated from the axes' place before the layout runs (no extra draw):
-    # the layout only enlarges the axes, so the estimates err on the side of leaving a label out
+    legend = ax.legend(loc="upper center", ncols=min(3, max(1, len(artists))), fontsize=8, title=title,
+                       title_fontsize=7, framealpha=0.9)
+    # fixed margins (no layout engine, which measured every text again at each draw): the legend,
+    # measured once, below the plan; the axes' place is final before anything is placed in them
+    below = legend.get_window_extent(FigureCanvasAgg(fig).get_renderer()).height / dpi
+    fixed_margins(fig, left=0.75, right=0.15, bottom=0.5 + below + 0.12, top=0.35)
+    legend.set_bbox_to_anchor((0.5, -0.5 / (ax.get_position().height * size[1])), transform=ax.transAxes)
+    frame_axes(ax, np.vstack((plan_extent(result, every=every), _delta_v_tips(result, arrow_seconds))))
+    x0, x1 = ax.get_xlim()
+    draw_obstacles(ax, result, span=x1 - x0)
+    ax.set_title(_title(result), fontsize=10, y=1.0)  # a fixed y: no search for tick labels above the axes
     draw_scale_bar(ax)
     draw_north_arrow(ax)
     taken = _name_boxes(ax, result)
@@ -142,16 +155,19 @@ def _impact_panels(fig_or_sub, result: dict, index: int, panels: int, cols: int)
     centre = contact.mean(axis=0)
     half = max(3.0, 1.3 * float(np.max(np.abs(contact - centre))) + 2.0)
     axes = []
-    for n, k in enumerate(picks):
-        ax = fig_or_sub.add_subplot(rows, cols, n + 1)
+    for n, k in enumerate(picks):  # one view for every panel: shared axes, tick labels outside only
+        ax = fig_or_sub.add_subplot(rows, cols, n + 1, sharex=axes[0] if axes else None,
+                                    sharey=axes[0] if axes else None)
         draw_impact_frame(ax, result, impact, frames[k])
         ax.set_xlim(centre[0] - half, centre[0] + half)
         ax.set_ylim(centre[1] - half, centre[1] + half)
         ax.set_aspect("equal", adjustable="box")
-        ax.set_title(f"t = {(frames[k]['t'] - impact['t_start']) * 1e3:.0f} ms", fontsize=9)
-        ax.tick_params(labelsize=7)
+        ax.set_title(f"t = {(frames[k]['t'] - impact['t_start']) * 1e3:.0f} ms", fontsize=9, y=1.0)
+        ax.tick_params(labelsize=7, labelbottom=n + cols >= len(picks), labelleft=n % cols == 0)
         ax.grid(True, lw=0.3, color="0.85")
         axes.append(ax)
+    for axis in (axes[0].xaxis, axes[0].yaxis):  # shared by every panel; each tick is an artist per panel
+        axis.set_major_locator(MaxNLocator(nbins=4, steps=[1, 2, 2.5, 5, 10]))
     axes[0].set_ylabel("y [m]")
     axes[-1].set_xlabel("x [m]")
     return axes
@@ -171,10 +187,11 @@ def impact_figure(result: dict, impact_index: int | None = None, *, panels: int 
               "pair into the second), dotted = its path")
     if len(chosen) <= 1:
         k = chosen[0] if chosen else 0
-        fig = Figure(figsize=size or (10.0, 6.5), dpi=dpi, layout="constrained")
+        fig = Figure(figsize=size or (10.0, 6.5), dpi=dpi)
         if not impacts:
             fig.add_subplot().text(0.5, 0.5, "no impact in this result", ha="center", va="center")
             return fig
+        fixed_margins(fig, left=0.6, right=0.15, bottom=0.5, top=0.8, wspace=0.06, hspace=0.16)
         _impact_panels(fig, result, k, panels, 3)
         a, b = impacts[k]["pair"]
         fig.suptitle(f"impact {a}-{b} ({impacts[k]['model']}), t = {impacts[k]['t_start']:.3f} s: "

@@ -98,7 +98,10 @@ def event_legend(ax: Axes, events: set[str]) -> None:
 
 def timeline_figure(result: dict, *, units: str = "si", size: tuple = (8.0, 6.5), dpi: int = 150) -> Figure:
     """The time-distance diagram (top) and the speeds (bottom) of every vehicle, events marked."""
-    fig = Figure(figsize=size, dpi=dpi, layout="constrained")
+    from recon.render.figures import fixed_margins
+
+    fig = Figure(figsize=size, dpi=dpi)
+    fixed_margins(fig, left=0.75, right=0.15, bottom=0.5, top=0.4, hspace=0.06)
     ax_distance, ax_speed = fig.subplots(2, 1, sharex=True, height_ratios=(3, 2))
     draw_timeline(ax_distance, ax_speed, result, units=units)
     event_legend(ax_distance, {r.event for r in timeline_rows(result) if r.event})
