@@ -53,7 +53,7 @@ def parse_speed(text: str) -> tuple[float, str]:
 def run(args: argparse.Namespace) -> int:
     """Answer, print, and write what ``--out`` asks for."""
     from recon.avoid import answer_lines, avoidance
-    from recon.result import _finite, _stage
+    from recon.result import _finite
     from recon.scene import load_scene
     from recon.terminal import held_warnings, warning_line
 
@@ -65,24 +65,13 @@ def run(args: argparse.Namespace) -> int:
         scene = load_scene(args.scene)
     answer = avoidance(scene, args.vehicle, speed)
     if args.out:
-        import os
-
-        out = Path(args.out)
-        out.mkdir(parents=True, exist_ok=True)
+        from recon.output_files import StagedFiles
         from recon.render import save_figure
         from recon.render.timeline_plot import avoid_figure
 
-        staged = [_stage(out, "avoid.json", json.dumps(_finite(answer), indent=1, allow_nan=False))]
-        try:
-            tmp = out / ".avoid.tmp.png"
-            save_figure(avoid_figure(answer, units=units), tmp)
-            staged.append((tmp, out / "avoid.png"))
-            for tmp_path, final in staged:
-                os.replace(tmp_path, final)
-        except BaseException:
-            for tmp_path, _ in staged:
-                Path(tmp_path).unlink(missing_ok=True)
-            raise
+        with StagedFiles(args.out) as files:
+            files.text("avoid.json", json.dumps(_finite(answer), indent=1, allow_nan=False))
+            save_figure(avoid_figure(answer, units=units), files.path("avoid.png"))
     for line in answer_lines(answer, units):
         print(line)
     if args.out:

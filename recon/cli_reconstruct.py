@@ -6,7 +6,6 @@ import argparse
 import csv
 import io
 import json
-import os
 import sys
 import tempfile
 from pathlib import Path
@@ -52,23 +51,11 @@ def _check(args: argparse.Namespace) -> None:
 
 def _write_all(out: Path, files: dict[str, str | bytes]) -> None:
     """Write every file through a temporary name, then rename them all: whole or nothing."""
-    from recon.result import _public
+    from recon.output_files import StagedFiles
 
-    out.mkdir(parents=True, exist_ok=True)
-    staged = []
-    try:
+    with StagedFiles(out) as staged:
         for name, content in files.items():
-            fd, tmp = tempfile.mkstemp(prefix=f".{name}.", dir=out)
-            with os.fdopen(fd, "wb") as fh:
-                fh.write(content.encode("utf-8") if isinstance(content, str) else content)
-            _public(Path(tmp))
-            staged.append((tmp, out / name))
-        for tmp, final in staged:
-            os.replace(tmp, final)
-    except BaseException:
-        for tmp, _ in staged:
-            Path(tmp).unlink(missing_ok=True)
-        raise
+            staged.bytes(name, content.encode("utf-8") if isinstance(content, str) else content)
 
 
 def _csv(columns: list[str], rows: list[dict]) -> str:

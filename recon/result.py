@@ -10,7 +10,6 @@ from __future__ import annotations
 import json
 import math
 import os
-import tempfile
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -134,40 +133,31 @@ class Result:
         Every file is written to a temporary name first and renamed only when all are ready, so
         a failure leaves no half-written output.
         """
+        from recon.output_files import StagedFiles
+
         out = Path(directory)
-        out.mkdir(parents=True, exist_ok=True)
         data = _finite(self.to_dict())
-        staged: list[tuple[Path, Path]] = []
         try:
-            staged.append(_stage(out, "result.json", json.dumps(data, indent=1, allow_nan=False)))
-            staged.append(_stage(out, "trajectories.csv", trajectories_csv(data, units)))
-            from recon.timeline import timeline_csv
+            with StagedFiles(out) as files:
+                files.text("result.json", json.dumps(data, indent=1, allow_nan=False))
+                files.text("trajectories.csv", trajectories_csv(data, units))
+                from recon.timeline import timeline_csv
 
-            staged.append(_stage(out, "timeline.csv", timeline_csv(data, units)))
-            if pictures:
-                from recon.render import ImpactRenderer, TimelineRenderer, TrajectoryRenderer
+                files.text("timeline.csv", timeline_csv(data, units))
+                if pictures:
+                    from recon.render import ImpactRenderer, TimelineRenderer, TrajectoryRenderer
 
-                jobs = [(renderer, out / f".{name}.tmp.png", out / name)  # (the painter draws the first
-                        for name, renderer in (("impact.png", ImpactRenderer()),  # apart: the dearest one)
-                                               ("trajectories.png", TrajectoryRenderer()),
-                                               ("timeline.png", TimelineRenderer(units=units)))
-                        if name != "impact.png" or data["impacts"]]
-                drawn = painter is not None and painter.render(data, [(r, every, tmp) for r, tmp, _ in jobs])
-                if not drawn:
-                    for renderer, tmp, _ in jobs:
-                        renderer.render(data, tmp, every=every)
-                staged.extend((tmp, final) for _, tmp, final in jobs)
-            for tmp, final in staged:
-                os.replace(tmp, final)
+                    jobs = [(renderer, files.path(name))  # (the painter draws the first apart: the dearest one)
+                            for name, renderer in (("impact.png", ImpactRenderer()),
+                                                   ("trajectories.png", TrajectoryRenderer()),
+                                                   ("timeline.png", TimelineRenderer(units=units)))
+                            if name != "impact.png" or data["impacts"]]
+                    drawn = painter is not None and painter.render(data, [(r, every, tmp) for r, tmp in jobs])
+                    if not drawn:
+                        for renderer, tmp in jobs:
+                            renderer.render(data, tmp, every=every)
             if pictures and not data["impacts"]:
                 (out / "impact.png").unlink(missing_ok=True)  # an earlier run's picture would mislead
-        except BaseException:
-            for tmp, _ in staged:
-                Path(tmp).unlink(missing_ok=True)
-            if pictures:
-                for name in ("trajectories.png", "impact.png", "timeline.png"):
-                    (out / f".{name}.tmp.png").unlink(missing_ok=True)
-            raise
         finally:
             if painter is not None:
                 painter.close()
@@ -187,39 +177,6 @@ def _finite(obj: Any) -> Any:
     if isinstance(obj, (list, tuple)):
         return [_finite(v) for v in obj]
     return obj
-
-
-def _stage(directory: Path, name: str, text: str) -> tuple[Path, Path]:
-    fd, tmp = tempfile.mkstemp(prefix=f".{name}.", suffix=".tmp", dir=directory)
-    with os.fdopen(fd, "w", encoding="utf-8", newline="") as fh:
-        fh.write(text)
-    _public(Path(tmp))
-    return Path(tmp), directory / name
-
-
-def atomic_write(path: str | os.PathLike, write) -> Path:  # type: ignore[no-untyped-def]
-    """Call ``write(tmp_path)`` on a temporary file beside ``path``, then rename it into place.
-
-    The file appears whole or not at all, with the permissions a plain ``open`` would give.
-    """
-    path = Path(path)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.stem}.", suffix=path.suffix, dir=path.parent)
-    os.close(fd)
-    try:
-        write(tmp)
-        _public(Path(tmp))
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
-    return path
-
-
-def _public(path: Path) -> None:
-    """Give a temporary file the permissions a plain ``open`` would (mkstemp makes them private)."""
-    mask = os.umask(0)
-    os.umask(mask)
-    os.chmod(path, 0o666 & ~mask)
 
 
 def load_result(path: str | os.PathLike) -> dict:

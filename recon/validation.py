@@ -371,25 +371,15 @@ def write_report(out_dir: str | os.PathLike, scores: list[SceneScore], settings:
     whole or not at all (staged, then renamed together); return the summary."""
     from recon.render import save_figure
     from recon.render.validation_plot import validation_figure
-    from recon.result import _finite, _stage
+    from recon.output_files import StagedFiles
+    from recon.result import _finite
 
-    out = Path(out_dir)
-    out.mkdir(parents=True, exist_ok=True)
     rows = [r for s in scores for r in s.rows]
     summary = summarize(scores)
     summary["settings"] = list(settings)
-    staged = []
-    try:
-        staged.append(_stage(out, "validation.csv", csv_text(rows)))
-        staged.append(_stage(out, "summary.json", json.dumps(_finite(summary), indent=1, allow_nan=False) + "\n"))
-        staged.append(_stage(out, "validation.md", markdown(summary, settings)))
-        tmp = out / ".validation.tmp.png"
-        save_figure(validation_figure(rows, summary), tmp)
-        staged.append((tmp, out / "validation.png"))
-        for tmp_path, final in staged:
-            os.replace(tmp_path, final)
-    except BaseException:
-        for tmp_path, _ in staged:
-            Path(tmp_path).unlink(missing_ok=True)
-        raise
+    with StagedFiles(out_dir) as files:
+        files.text("validation.csv", csv_text(rows))
+        files.text("summary.json", json.dumps(_finite(summary), indent=1, allow_nan=False) + "\n")
+        files.text("validation.md", markdown(summary, settings))
+        save_figure(validation_figure(rows, summary), files.path("validation.png"))
     return summary
