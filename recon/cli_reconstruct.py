@@ -3,11 +3,8 @@
 from __future__ import annotations
 
 import argparse
-import csv
-import io
 import json
 import sys
-import tempfile
 from pathlib import Path
 
 from recon.errors import ReconError
@@ -59,6 +56,9 @@ def _write_all(out: Path, files: dict[str, str | bytes]) -> None:
 
 
 def _csv(columns: list[str], rows: list[dict]) -> str:
+    import csv
+    import io
+
     buf = io.StringIO()
     w = csv.writer(buf, lineterminator="\n")
     w.writerow(columns)
@@ -111,6 +111,8 @@ def run_fit(args: argparse.Namespace) -> int:
     residual_rows = [{"evidence": r["label"], "residual": r["residual"], "unit": r["unit"], "scaled": r["scaled"],
                       "met": r["met"], "flag": r["flag"]} for r in trial.residuals]
     best_run = simulate(problem.scene(result.best))  # the usual result and pictures, for the best fit
+    import tempfile
+
     with tempfile.TemporaryDirectory() as staging:
         best_run.save(staging)
         extra = {p.name: p.read_bytes() for p in Path(staging).iterdir()}
@@ -216,6 +218,8 @@ def run_montecarlo(args: argparse.Namespace) -> int:
         summary["shown"]["error"] = str(err).splitlines()[0]
     else:
         shown_data = shown_run.to_dict()
+        import tempfile
+
         with tempfile.TemporaryDirectory() as staging:
             shown_run.save(staging)
             pictures.update({p.name: p.read_bytes() for p in Path(staging).iterdir()})

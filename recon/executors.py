@@ -19,7 +19,6 @@ from __future__ import annotations
 import os
 import signal
 import sys
-import threading
 from collections.abc import Callable, Sequence
 from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 from concurrent.futures.process import BrokenProcessPool
@@ -28,6 +27,7 @@ from multiprocessing import get_context
 from typing import Any
 
 from recon.errors import ReconError
+from recon.forking import start_method
 
 __all__ = ["Failed", "run_all", "default_workers", "start_method", "pool_context"]
 
@@ -91,18 +91,6 @@ def run_all(fn: Callable[[Any], Any], tasks: Sequence[Any], *, workers: int | No
             bar.clear()
         sys.stderr.write(f"interrupted: {sum(r is not None for r in results)} of {len(tasks)} {label} finished\n")
     return results
-
-
-def start_method() -> str:
-    """How worker processes start: ``fork`` on Linux, on Python before 3.12, when this process
-    runs a single Python thread, so that a worker begins with the modules and the compiled
-    kernels already loaded (about 1 s sooner than a fresh interpreter); ``spawn`` otherwise.
-    Python 3.12 deprecates forking a process whose libraries run threads (numpy's BLAS and
-    numba's compiler each start one), and forking a process with other Python threads is unsafe.
-    """
-    if sys.platform == "linux" and sys.version_info < (3, 12) and threading.active_count() == 1:
-        return "fork"
-    return "spawn"
 
 
 def pool_context() -> Any:

@@ -54,6 +54,14 @@ class Registry(Generic[T]):
             doc = (getattr(obj, "__doc__", "") or "").strip().splitlines()
             self._entries[ep.name] = (obj, doc[0] if doc else "")
 
+    def __contains__(self, name: object) -> bool:
+        """Whether ``name`` is registered; the installed packages are searched only for a name
+        that is not built in."""
+        if name in self._entries:
+            return True
+        self._discover()
+        return name in self._entries
+
     def names(self) -> list[str]:
         """Registered names, sorted."""
         self._discover()

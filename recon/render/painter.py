@@ -8,7 +8,7 @@ the pictures into the temporary files it is given (the first of them in a proces
 meanwhile, so that both cores draw while the parent waits) and says so. The parent writes the pictures' files into
 place only when every one is there (the whole output or none, as in-process drawing).
 
-Only where forking is safe (:func:`recon.executors.start_method` says ``fork``: Linux, Python
+Only where forking is safe (:func:`recon.forking.start_method` says ``fork``: Linux, Python
 before 3.12, one thread); anywhere else, or if the painter fails in any way, the pictures are
 drawn in this process instead, the same pictures.
 """
@@ -90,6 +90,50 @@ def _child(conn: Any) -> None:
             pass
 
 
+class _Channel:
+    """Pickled messages over two pipes, one each way (what ``multiprocessing.Pipe`` does, without
+    the 10 ms of importing it before the fork)."""
+
+    def __init__(self, read_fd: int, write_fd: int) -> None:
+        self.read_fd, self.write_fd = read_fd, write_fd
+
+    def send(self, obj: Any) -> None:
+        import pickle
+
+        payload = pickle.dumps(obj, protocol=pickle.HIGHEST_PROTOCOL)
+        view = memoryview(len(payload).to_bytes(8, "little") + payload)
+        while view:
+            view = view[os.write(self.write_fd, view):]
+
+    def _read(self, n: int) -> bytes:
+        chunks, left = [], n
+        while left:
+            chunk = os.read(self.read_fd, min(left, 1 << 20))
+            if not chunk:
+                raise EOFError("the other process closed its end")
+            chunks.append(chunk)
+            left -= len(chunk)
+        return b"".join(chunks)
+
+    def recv(self) -> Any:
+        import pickle
+
+        return pickle.loads(self._read(int.from_bytes(self._read(8), "little")))
+
+    def close(self) -> None:
+        for fd in (self.read_fd, self.write_fd):
+            if fd >= 0:
+                os.close(fd)
+        self.read_fd = self.write_fd = -1
+
+
+def _channels() -> tuple[_Channel, _Channel]:
+    """The two ends of a channel: (parent's, child's)."""
+    down_r, down_w = os.pipe()  # parent -> child
+    up_r, up_w = os.pipe()  # child -> parent
+    return _Channel(up_r, down_w), _Channel(down_r, up_w)
+
+
 class Painter:
     """A forked child that draws pictures on request (see the module docstring)."""
 
@@ -137,13 +181,11 @@ class Painter:
 
 def start_painter() -> Painter | None:
     """Fork a painter now (before numba and the simulation), or None where that is not safe."""
-    from recon.executors import start_method
+    from recon.forking import start_method
 
     if start_method() != "fork" or not hasattr(os, "fork"):
         return None
-    from multiprocessing import Pipe
-
-    parent, child = Pipe()
+    parent, child = _channels()
     sys.stdout.flush()
     sys.stderr.flush()
     pid = os.fork()

@@ -305,7 +305,7 @@ def _read_tire(t: Doc, name: str, params: dict | None) -> tuple[str, tuple]:
     """``tire_model`` (a registered name) and ``tire_params`` (checked by building the model)."""
     from recon.tires import TIRE_MODELS, TireParameterError, get_tire_model
 
-    if name not in TIRE_MODELS.names():
+    if name not in TIRE_MODELS:
         raise t.error("tire_model", f"unknown tire model {name!r}" + did_you_mean(name, TIRE_MODELS.names()))
     params = params or {}
     try:
