@@ -50,15 +50,18 @@ def relative_transform(points_b: np.ndarray, pose_a: tuple, pose_b: tuple) -> np
 
     ``pose = ((x, y), angle)`` for each body.
     """
+    global _rigid_transform
     (pa, ta), (pb, tb) = pose_a, pose_b
-    (pax, pay), (pbx, pby) = np.asarray(pa, dtype=float).tolist(), np.asarray(pb, dtype=float).tolist()
-    dx, dy = pbx - pax, pby - pay
+    dx, dy = float(pb[0]) - float(pa[0]), float(pb[1]) - float(pa[1])
     ca, sa = math.cos(ta), math.sin(ta)
     dtheta = tb - ta
-    from recon.geometry_kernels import rigid_transform  # compiled: loaded on first use, not with a scene
+    if _rigid_transform is None:  # compiled: loaded on first use, not with a scene
+        from recon.geometry_kernels import rigid_transform as _rigid_transform
+    return _rigid_transform(np.ascontiguousarray(points_b, dtype=np.float64), math.cos(dtheta), math.sin(dtheta),
+                            ca * dx + sa * dy, -sa * dx + ca * dy)
 
-    return rigid_transform(np.ascontiguousarray(points_b, dtype=np.float64), math.cos(dtheta), math.sin(dtheta),
-                           ca * dx + sa * dy, -sa * dx + ca * dy)
+
+_rigid_transform = None
 
 
 def signed_area(ring: np.ndarray) -> float:

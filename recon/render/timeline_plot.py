@@ -62,10 +62,13 @@ def draw_timeline(ax_distance: Axes, ax_speed: Axes, result: dict, *, units: str
                                      xytext=(-7, -11) if rest else (7, 3), ha="right" if rest else "left",
                                      fontsize=7, color=color)
             if label_events and r.event in ("reaction", "braking", "first_contact"):
-                left = r.event == "first_contact"  # the separation marker sits just right of it
+                # the separation marker sits just right of the first contact: its label goes left,
+                # unless the run starts there (the axis' tick labels are left of it), then above
+                left = r.event == "first_contact" and r.t - ts[0] > 0.1 * (ts[-1] - ts[0])
+                above = r.event == "first_contact" and not left
                 ax_speed.annotate(f"{r.speed / per:.1f} {unit}", (r.t, r.speed / per), textcoords="offset points",
-                                  xytext=(-7 if left else 7, 3), ha="right" if left else "left", fontsize=7,
-                                  color=color)
+                                  xytext=(-7 if left else 4 if above else 7, 9 if above else 3),
+                                  ha="right" if left else "left", fontsize=7, color=color)
         out[vid] = (line_d, line_v)
     for ax in (ax_distance, ax_speed):
         ax.axvline(0.0, color="0.6", lw=0.8, ls="--", zorder=0)
