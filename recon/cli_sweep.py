@@ -13,11 +13,11 @@ Wiring in :mod:`recon.cli`: ``add_parser(sub)`` next to the other subcommands, a
 from __future__ import annotations
 
 import argparse
-import sys
 from pathlib import Path
 from typing import Any
 
 from recon.errors import ReconError
+from recon.terminal import one_line_errors
 
 __all__ = ["add_parser", "run"]
 
@@ -45,16 +45,9 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
     return p
 
 
+@one_line_errors
 def run(args: argparse.Namespace) -> int:
     """Run the sweep the parsed arguments describe; print where it wrote; return the exit status."""
-    try:
-        return _run(args)
-    except ReconError as err:
-        print(str(err).splitlines()[0] if str(err) else type(err).__name__, file=sys.stderr)
-        return 2
-
-
-def _run(args: argparse.Namespace) -> int:
     from recon.scene.overrides import parse_set
     from recon.sweep import CSV_NAME, INTERRUPTED, PNG_NAME, run_sweep
     from recon.terminal import INTERRUPTED_STATUS

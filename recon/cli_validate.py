@@ -9,11 +9,11 @@ value each) applies to every scene. Exit 0 whatever the errors (it is a report);
 from __future__ import annotations
 
 import argparse
-import sys
 from pathlib import Path
 from typing import Any
 
 from recon.errors import ReconError
+from recon.terminal import one_line_errors
 
 __all__ = ["add_parser", "run"]
 
@@ -34,16 +34,9 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
     return p
 
 
+@one_line_errors
 def run(args: argparse.Namespace) -> int:
     """Validate; print where it wrote and the headline numbers; return the exit status."""
-    try:
-        return _run(args)
-    except ReconError as err:
-        print(str(err).splitlines()[0] if str(err) else type(err).__name__, file=sys.stderr)
-        return 2
-
-
-def _run(args: argparse.Namespace) -> int:
     from recon.scene.overrides import apply_overrides, parse_set, read_document
     from recon.validation import scene_paths, validate_scene, write_report
 

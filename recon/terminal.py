@@ -39,6 +39,25 @@ def one_line(text: object) -> str:
     return ""
 
 
+def one_line_errors(run: Any) -> Any:
+    """A command's ``run(args)`` whose :class:`~recon.errors.ReconError` is one line on standard
+    error and exit status 2 (what :func:`recon.cli.main` does for every command, for a caller
+    that runs the command's function itself)."""
+    import functools
+
+    from recon.errors import ReconError
+
+    @functools.wraps(run)
+    def wrapper(args: Any) -> int:
+        try:
+            return run(args)
+        except ReconError as err:
+            print(one_line(err) or type(err).__name__, file=sys.stderr)
+            return 2
+
+    return wrapper
+
+
 def warning_line(text: object, *, file: TextIO | None = None) -> None:
     """Print ``warning: TEXT`` (one line) on standard error, above any active progress bar."""
     line = f"warning: {one_line(text)}"
