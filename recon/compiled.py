@@ -20,7 +20,7 @@ def _entry_points() -> tuple:
     from recon import geometry_kernels as gk, proximity_kernels as pk, vehicle_kernels as vk
     from recon.impact import crush_kernels as ck
 
-    return (ck.split_ring, ck.splice, ck.simplify_kept, ck.impact_plane_angle, ck.impact_point, ck.boundary_chains,
+    return (ck.split_ring, ck.splice, ck.simplify_kept, ck.impact_plane_angle, ck.impact_point, ck.boundary_chains, ck.edge_owners,
             gk.is_simple_ring, gk.is_clear_ring, gk.clip_ears, gk.ring_signed_area, gk.rigid_transform,
             gk.clean_ring, vk.tire_phase, vk.all_finite, vk.rest_candidates, pk.near_contact, pk.pack_outline,
             pk.outlines_apart)
@@ -60,6 +60,7 @@ def load_kernels() -> None:
     ring = np.array([[1.5, 0.5], [2.0, 0.5], [2.0, 2.0], [1.5, 2.0]])  # their overlap
     split = crush.split_crushed_region([ring], a, b, 0.5, 16)
     crush.boundary_chains(ring, a, b)
+    crush.has_shared_edges(ring, a, b)
     crush.impact_plane_angle(split.interfaces)
     crush.impact_point(split.interfaces, split.centroid_1, split.centroid_2)
     inter = split.interfaces[0]

@@ -34,22 +34,77 @@ _DUPLICATE = 1e-12  #: [m] points closer than this are one point
 DEGENERATE_AREA = 1e-12
 
 
-@jit
-def chain_ends(ring: np.ndarray, outline_a: np.ndarray, outline_b: np.ndarray) -> tuple[int, int]:
-    """Indices of P and Q in an overlap ring: where its boundary passes from B's outline to A's
-    and back (see ``crush.boundary_chains``).
+#: [m] an overlap edge whose midpoint is within this of both outlines lies on both (collinear
+#: faces: the sides of two cars of one width in line); which one rounding puts it on must not matter
+SHARED_EDGE_GAP = 1e-9
 
-    Each edge belongs to the outline nearer to its midpoint (A on a tie). With more than two
-    changes of outline, P and Q are the two change points farthest apart, P starting the run
-    with more of A's boundary.
-    """
+
+@jit
+def edge_owners(ring: np.ndarray, outline_a: np.ndarray, outline_b: np.ndarray) -> np.ndarray:
+    """Which outline each edge of an overlap ring lies on: 1 for A, 0 for B (the nearer to the
+    edge's midpoint, A on a tie), 2 for both (within :data:`SHARED_EDGE_GAP` of each)."""
     k = ring.shape[0]
-    on_a = np.empty(k, dtype=np.bool_)
+    owners = np.empty(k, dtype=np.int64)
+    gap2 = SHARED_EDGE_GAP * SHARED_EDGE_GAP
     for i in range(k):
         j = i + 1 if i + 1 < k else 0
         mx = 0.5 * (ring[i, 0] + ring[j, 0])
         my = 0.5 * (ring[i, 1] + ring[j, 1])
-        on_a[i] = ring_distance2(mx, my, outline_a) <= ring_distance2(mx, my, outline_b)
+        d_a, d_b = ring_distance2(mx, my, outline_a), ring_distance2(mx, my, outline_b)
+        owners[i] = 2 if (d_a <= gap2 and d_b <= gap2) else (1 if d_a <= d_b else 0)
+    return owners
+
+
+@jit
+def split_shared_edges(ring: np.ndarray, owners: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The ring with the midpoint of each edge on both outlines inserted, and each edge's outline
+    (True for A): the first half of a shared edge goes with the nearest edge before it that is
+    not shared, the second half with the nearest after it. So the chains change outline in the
+    middle of a shared edge, whichever way rounding would have put it (a flat front meeting a
+    flat rear of the same width, in line, splits symmetrically). Without shared edges (or with
+    nothing but), the ring and the nearer-outline rule unchanged."""
+    k = ring.shape[0]
+    shared = 0
+    for i in range(k):
+        if owners[i] == 2:
+            shared += 1
+    if shared == 0 or shared == k:
+        on_a = np.empty(k, dtype=np.bool_)
+        for i in range(k):
+            on_a[i] = owners[i] != 0
+        return ring, on_a
+    out = np.empty((k + shared, 2))
+    on_a = np.empty(k + shared, dtype=np.bool_)
+    r = 0
+    for i in range(k):
+        out[r, 0], out[r, 1] = ring[i, 0], ring[i, 1]
+        if owners[i] != 2:
+            on_a[r] = owners[i] == 1
+            r += 1
+            continue
+        before, after = 2, 2
+        for step in range(1, k):
+            if before == 2 and owners[(i - step) % k] != 2:
+                before = owners[(i - step) % k]
+            if after == 2 and owners[(i + step) % k] != 2:
+                after = owners[(i + step) % k]
+        j = i + 1 if i + 1 < k else 0
+        on_a[r] = before == 1
+        out[r + 1, 0] = 0.5 * (ring[i, 0] + ring[j, 0])
+        out[r + 1, 1] = 0.5 * (ring[i, 1] + ring[j, 1])
+        on_a[r + 1] = after == 1
+        r += 2
+    return out, on_a
+
+
+@jit
+def chain_ends_of(ring: np.ndarray, on_a: np.ndarray) -> tuple[int, int]:
+    """P and Q from each edge's outline (``on_a``).
+
+    With more than two changes of outline, P and Q are the two change points farthest apart,
+    P starting the run with more of A's boundary.
+    """
+    k = ring.shape[0]
     changes = np.empty(k, dtype=np.int64)
     n_changes = 0
     for i in range(k):
@@ -105,7 +160,8 @@ def ring_slice(ring: np.ndarray, i: int, j: int) -> np.ndarray:
 @jit
 def boundary_chains(ring: np.ndarray, outline_a: np.ndarray, outline_b: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """``alpha`` (on A) and ``beta`` (on B), both from P to Q."""
-    i_p, i_q = chain_ends(ring, outline_a, outline_b)
+    ring, on_a = split_shared_edges(ring, edge_owners(ring, outline_a, outline_b))
+    i_p, i_q = chain_ends_of(ring, on_a)
     alpha = ring_slice(ring, i_p, i_q)
     beta = ring_slice(ring, i_q, i_p)
     n = beta.shape[0]
@@ -180,12 +236,15 @@ def _nearest_on_chain(px: float, py: float, chain: np.ndarray, s: np.ndarray) ->
 @jit
 def _lines_from(own: np.ndarray, s_own: np.ndarray, other: np.ndarray, s_other: np.ndarray, even: np.ndarray,
                 own_pts: np.ndarray, own_par: np.ndarray, other_pts: np.ndarray, other_par: np.ndarray,
-                r: int) -> int:
+                r: int, skip_first: bool, skip_last: bool) -> int:
     """Transverse lines from each vertex of ``own`` and each ``even`` arc parameter on it to the
     nearest point of ``other``, written into rows ``r, r + 1, ...`` of the end-point arrays
-    (points and arc parameters, ``own``'s end and ``other``'s); returns the next free row."""
+    (points and arc parameters, ``own``'s end and ``other``'s); returns the next free row.
+    ``skip_first`` / ``skip_last``: no line from the second / the second-to-last vertex."""
     n = own.shape[0]
     for i in range(n + even.shape[0]):
+        if (skip_first and i == 1 and n > 2) or (skip_last and i == n - 2 and n > 2):
+            continue
         if i < n:
             px, py, ps = own[i, 0], own[i, 1], s_own[i]
         else:
@@ -196,6 +255,20 @@ def _lines_from(own: np.ndarray, s_own: np.ndarray, other: np.ndarray, s_other: 
         other_pts[r, 0], other_pts[r, 1], other_par[r] = fx, fy, fs
         r += 1
     return r
+
+
+@jit
+def _opposite(p: np.ndarray, a: np.ndarray, q: np.ndarray, b: np.ndarray) -> bool:
+    """Whether the segments p-a and q-b start at one point and run along one line in opposite
+    senses (to within 1e-9 of their lengths)."""
+    if (p[0] - q[0]) ** 2 + (p[1] - q[1]) ** 2 > _DUPLICATE * _DUPLICATE:
+        return False
+    ux, uy = a[0] - p[0], a[1] - p[1]
+    vx, vy = b[0] - q[0], b[1] - q[1]
+    lu, lv = math.sqrt(ux * ux + uy * uy), math.sqrt(vx * vx + vy * vy)
+    if lu <= 0.0 or lv <= 0.0:
+        return False
+    return abs(ux * vy - uy * vx) <= 1e-9 * lu * lv and ux * vx + uy * vy < 0.0
 
 
 @jit
@@ -215,9 +288,16 @@ def transverse_lines(alpha: np.ndarray, beta: np.ndarray, even: np.ndarray,
     b_pts = np.empty((n_all, 2))
     a_s = np.empty(n_all)
     b_s = np.empty(n_all)
+    # Where the chains leave P (or reach Q) along one line in opposite senses, the two outlines
+    # share that edge (split in its middle by boundary_chains): the first vertex after P of each
+    # chain is the end of a shared side, and its line to the other chain would run along the
+    # side (to P), crossing its twin from the other chain; which of the two survives would be
+    # decided by rounding and fold the interface into a Z. Those lines are left out.
+    start_shared = _opposite(alpha[0], alpha[1], beta[0], beta[1]) if na > 2 and nb > 2 else False
+    end_shared = _opposite(alpha[na - 1], alpha[na - 2], beta[nb - 1], beta[nb - 2]) if na > 2 and nb > 2 else False
     # lines from alpha's own points (its vertices, then the even points) onto beta, then beta's onto alpha
-    r = _lines_from(alpha, s_alpha, beta, s_beta, even, a_pts, a_s, b_pts, b_s, 0)
-    _lines_from(beta, s_beta, alpha, s_alpha, even, b_pts, b_s, a_pts, a_s, r)
+    r = _lines_from(alpha, s_alpha, beta, s_beta, even, a_pts, a_s, b_pts, b_s, 0, start_shared, end_shared)
+    n_all = _lines_from(beta, s_beta, alpha, s_alpha, even, b_pts, b_s, a_pts, a_s, r, start_shared, end_shared)
     # stable order by (a_s + b_s, b_s): insertion sort, a few dozen lines
     order = np.arange(n_all)
     key = a_s + b_s

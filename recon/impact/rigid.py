@@ -93,7 +93,13 @@ def first_contact(rings: list[np.ndarray], outline_a: np.ndarray, outline_b_in_a
     deepest = other[depth >= depth.max() * (1.0 - 1e-6) - 1e-12].mean(axis=0)
     point = p + float((deepest - p) @ u) * u
     if detail:
-        return point, math.atan2(u[1], u[0]), float(depth.max()), struck is beta, deepest
+        penetration = float(depth.max())
+        if crush.has_shared_edges(rings[0], outline_a, outline_b_in_a):
+            # P and Q lie midway along the faces' common sides, so the chord runs midway between
+            # the faces: the struck face lies beyond it, as deep as the other face is before it
+            rel_s = struck - p
+            penetration += float(np.abs(rel_s[:, 0] * u[1] - rel_s[:, 1] * u[0]).max())
+        return point, math.atan2(u[1], u[0]), penetration, struck is beta, deepest
     return point, math.atan2(u[1], u[0])
 
 
