@@ -53,6 +53,8 @@ LAW_TESTS = (
     "tests/test_crush_functions.py",
     "tests/test_law_rigid_impulse.py",
     "tests/test_law_rigid_contact.py",
+    "tests/test_law_rigid_rewind.py",
+    "tests/test_law_collinear_symmetry.py",
     "tests/test_law_coulomb_friction.py",
     "tests/test_law_settings_reach_the_model.py",
     "tests/test_law_impact_end_and_tires.py",
@@ -352,6 +354,16 @@ MUTANTS: tuple[Mutant, ...] = (
     _m("M105", NEAR, "outlines far apart when one holds the other (the containment test dropped)",
        ("    if _point_in_ring(a[0, 0], a[0, 1], b[:nb]) or _point_in_ring(b[0, 0], b[0, 1], a[:na]):\n        return 0.0\n",
         "")),
+    # --- collinear faces: edges on both outlines (recon/impact/crush_kernels.py, rigid.py) --------------
+    _m("M106", KERNELS, "an overlap edge on both outlines given to one by rounding (its middle not a chain end)",
+       ("        owners[i] = 2 if (d_a <= gap2 and d_b <= gap2) else (1 if d_a <= d_b else 0)",
+        "        owners[i] = 1 if d_a <= d_b else 0")),
+    _m("M107", KERNELS, "the corner lines along a shared side kept in the transverse lines (the interface folds)",
+       ("        if (skip_first and i == 1 and n > 2) or (skip_last and i == n - 2 and n > 2):\n            continue\n",
+        "")),
+    _m("M108", RIGID, "the rigid first contact's depth of a contact with shared sides: half the penetration",
+       ("            penetration += float(np.abs(rel_s[:, 0] * u[1] - rel_s[:, 1] * u[0]).max())",
+        "            penetration += 0.0")),
 )
 
 
