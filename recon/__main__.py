@@ -1,7 +1,5 @@
 """``python -m recon`` is the ``recon`` command."""
 
-import sys
+from recon.cli import console_main
 
-from recon.cli import main
-
-sys.exit(main())
+console_main()

@@ -29,7 +29,11 @@ from recon.terminal import (INTERRUPTED_STATUS, closed_pipe, held_warnings, inst
                             warning_line)
 from recon.units import OUTPUT_UNITS
 
-__all__ = ["main"]
+__all__ = ["main", "console_main"]
+
+#: commands that own no worker process, thread or cluster once they return: the ``recon``
+#: command ends their process without Python's teardown of its modules (see console_main)
+_QUICK_EXIT = ("run", "check", "models", "render", "compare", "schema", "avoid", "report")
 
 
 def _parser() -> argparse.ArgumentParser:
@@ -103,6 +107,39 @@ def main(argv: Sequence[str] | None = None) -> int:
     except KeyboardInterrupt as stop:
         print(f"interrupted: {stop}" if str(stop) else "interrupted", file=sys.stderr)
         return INTERRUPTED_STATUS
+
+
+def console_main() -> None:
+    """The ``recon`` console script and ``python -m recon``: :func:`main`, then the exit.
+
+    With numba, pymunk and shapely loaded, Python's own teardown of the modules at exit takes
+    about 0.13 s of a ``recon run`` that takes about a second. A command of ``_QUICK_EXIT``
+    has written and closed its files by then; once standard output and error are flushed, and
+    no other thread or child process runs, its process ends at once (``os._exit``) with the
+    same status. Any other command, or a call of :func:`main` from Python, exits as usual.
+    """
+    import os
+    import threading
+
+    status = main()
+    command = next((a for a in sys.argv[1:] if not a.startswith("-")), None)
+    try:
+        sys.stdout.flush()
+        sys.stderr.flush()
+    except BrokenPipeError:
+        pass
+    if command in _QUICK_EXIT and threading.active_count() == 1 and not _has_children():
+        os._exit(status)
+    sys.exit(status)
+
+
+def _has_children() -> bool:
+    """Whether a child process started by multiprocessing still runs (none should, here)."""
+    if "multiprocessing" not in sys.modules:
+        return False
+    import multiprocessing
+
+    return bool(multiprocessing.active_children())
 
 
 def _main(argv: Sequence[str] | None) -> int:

@@ -115,6 +115,27 @@ def test_python_dash_m_recon(tmp_path):
     assert proc.stderr.count("\n") == 1
 
 
+def test_the_command_ends_its_process_early_with_everything_written_and_its_status(tmp_path):
+    """recon run ends without Python's module teardown (console_main): its files are whole,
+    its printed summary complete (also into a pipe, whose buffer is flushed first), its status
+    kept; a command with worker processes (sweep) exits as usual with the same promise."""
+    run = subprocess.run([sys.executable, "-m", "recon", "run", str(PAPER), "--out", str(tmp_path / "r")],
+                         capture_output=True, text=True)
+    assert run.returncode == 0, run.stderr
+    assert run.stdout.startswith("wrote ") and run.stdout.rstrip().splitlines()[-1].startswith("v2: t = 2.00 s")
+    result = json.loads((tmp_path / "r" / "result.json").read_text())
+    assert result["vehicles"]["v2"]["final"]["t"] == pytest.approx(2.0)
+    for name in ("trajectories.png", "impact.png", "timeline.png"):
+        assert (tmp_path / "r" / name).read_bytes().startswith(b"\x89PNG")
+    assert sorted(p.name for p in (tmp_path / "r").iterdir()) == sorted(
+        ["result.json", "trajectories.csv", "timeline.csv", "trajectories.png", "impact.png", "timeline.png"])
+    check = subprocess.run([sys.executable, "-m", "recon", "check", str(PAPER)], capture_output=True, text=True)
+    assert check.returncode == 0 and sorted(v["id"] for v in json.loads(check.stdout)["vehicles"]) == ["v1", "v2"]
+    bad = subprocess.run([sys.executable, "-m", "recon", "check", str(BAD / "negative_mass.toml")],
+                         capture_output=True, text=True)
+    assert bad.returncode == 2 and bad.stdout == "" and bad.stderr.count("\n") == 1
+
+
 def test_an_out_folder_that_cannot_be_made_is_one_line(tmp_path, capsys):
     blocker = tmp_path / "afile"
     blocker.write_text("x")
