@@ -58,3 +58,50 @@ def test_a_painter_that_fails_leaves_the_pictures_to_this_process(tmp_path):
     recon.simulate(recon.load_scene(PAPER)).save(tmp_path / "here")
     for name in ("trajectories.png", "impact.png", "timeline.png"):
         assert (tmp_path / "out" / name).read_bytes() == (tmp_path / "here" / name).read_bytes()
+
+
+SLOW_HELPER = """
+import os, sys, time
+from pathlib import Path
+import recon
+from recon.render import ImpactRenderer, TimelineRenderer, TrajectoryRenderer
+from recon.render.painter import start_painter
+draw_impact = ImpactRenderer.render
+def slow(self, data, path, every=0.5):
+    time.sleep(0.5)
+    return draw_impact(self, data, path, every=every)
+def broken(self, data, path, every=0.5):
+    raise ValueError("a renderer bug")
+ImpactRenderer.render = slow        # the painter's helper draws impact.png, slowly
+TrajectoryRenderer.render = broken  # the painter itself fails on its first picture
+painter = start_painter()
+result = recon.simulate(recon.load_scene(sys.argv[1]))
+out = Path(sys.argv[2])
+ok = painter.render(result.to_dict(), [(ImpactRenderer(), 0.5, out / ".impact.tmp.png"),
+                                       (TrajectoryRenderer(), 0.5, out / ".trajectories.tmp.png")])
+written = sorted(p.name for p in out.iterdir())
+(out / ".impact.tmp.png").unlink(missing_ok=True)
+time.sleep(1.0)  # a helper still running would write its file now
+import json
+print(json.dumps([ok, written, sorted(p.name for p in out.iterdir())]))
+"""
+
+
+def test_a_painter_whose_picture_fails_waits_for_its_helper_before_it_says_so(tmp_path):
+    done = subprocess.run([sys.executable, "-c", SLOW_HELPER, str(PAPER), str(tmp_path)],
+                          capture_output=True, text=True, timeout=300)
+    assert done.returncode == 0, done.stderr[-3000:]
+    ok, when_told, later = json.loads(done.stdout.splitlines()[-1])
+    assert ok is False
+    assert when_told == [".impact.tmp.png"]  # the helper had finished when the failure was reported
+    assert later == []  # and nothing appeared afterwards
+
+
+def test_closing_a_painter_twice_leaves_other_child_processes_alone():
+    from recon.render.painter import start_painter
+
+    painter = start_painter()
+    other = subprocess.Popen([sys.executable, "-c", "import time, sys; time.sleep(0.5); sys.exit(7)"])
+    painter.close()
+    painter.close()  # a second close must not wait for, or reap, any other child
+    assert other.wait(timeout=30) == 7

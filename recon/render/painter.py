@@ -62,12 +62,14 @@ def _draw(data: dict, jobs: list) -> None:
             finally:
                 os._exit(status)
         jobs = jobs[1:]
-    for renderer, every, path in jobs:
-        renderer.render(data, Path(path), every=every)
-    if helper is not None:
-        _, status = os.waitpid(helper, 0)
-        if status != 0:
-            raise RuntimeError(f"the painter's helper process failed (status {status})")
+    try:
+        for renderer, every, path in jobs:
+            renderer.render(data, Path(path), every=every)
+    finally:  # the helper is waited for even when a picture here fails: it must not write later
+        if helper is not None:
+            _, status = os.waitpid(helper, 0)
+    if helper is not None and status != 0:
+        raise RuntimeError(f"the painter's helper process failed (status {status})")
 
 
 def _child(conn: Any) -> None:
@@ -172,10 +174,11 @@ class Painter:
             self.conn.close()
         except OSError:
             pass
-        try:
-            os.waitpid(self.pid, 0)
-        except ChildProcessError:
-            pass
+        if self.pid > 0:  # (once: waitpid(0) would wait for any child of this process)
+            try:
+                os.waitpid(self.pid, 0)
+            except ChildProcessError:
+                pass
         self.pid = 0
 
 
