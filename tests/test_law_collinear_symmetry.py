@@ -89,3 +89,52 @@ def test_overlaps_without_shared_edges_keep_the_nearer_outline_rule():
     alpha, beta = crush.boundary_chains(ring, RECTANGLE_A, b)
     # the sides lie on B's outline: A's chain is its front alone, P and Q at its ends
     assert alpha.tolist() == [[2.0, -0.899], [2.0, 0.899]]
+
+
+def _flush_scene(model: str, y_b: float, e: float):
+    """A (1.8 m wide, on the axis) into the rear of B (1.4 m wide): their left sides flush
+    when ``y_b`` = 0.2."""
+    box = {"mass": M, "yaw_inertia": 2000.0, "length": LENGTH, "stiffness": 350e3, "heading_deg": 0.0,
+           "yaw_rate_deg_s": 0.0}
+    return scene_from_dict({
+        "scene": {"name": "flush"},
+        "impact": {"model": model, "mu": 0.0, "restitution": e, "dt": 1e-3},
+        "simulation": {"duration": 0.3, "dt": 1e-3},
+        "vehicles": [{"id": "a", **box, "width": 1.8, "position": [-LENGTH / 2 - 1.0037, 0.0], "velocity": [10.0, 0.0]},
+                     {"id": "b", **box, "width": 1.4, "position": [LENGTH / 2, y_b], "velocity": [0.0, 0.0]}]})
+
+
+@pytest.mark.parametrize("dy", [0.0, 2e-9, -2e-9, 1e-6, -1e-6])
+def test_a_flat_front_on_a_narrower_flat_rear_flush_on_one_side_is_the_closed_form(dy):
+    """Frictionless, rigid: the impulse acts along x through the middle of the common length
+    (y = 0.2, B's axis), so B does not turn and A turns by J 0.2 / j_A, with
+    J = (1 + e) u / (2/m + 0.2^2 / j_A), whichever side of flush B lies by a nanometre or a
+    micrometre (the chord of the overlap tilts by a fraction of a degree either way)."""
+    e, u, j_a, arm = 0.3, 10.0, 2000.0, 0.2
+    result = recon.simulate(_flush_scene("rigid", 0.2 + dy, e))
+    post = result.impacts[0].post
+    impulse = (1.0 + e) * u / (2.0 / M + arm * arm / j_a)
+    assert post["a"]["vx"] == pytest.approx(u - impulse / M, rel=1e-5)
+    assert post["b"]["vx"] == pytest.approx(impulse / M, rel=1e-5)
+    assert np.radians(post["a"]["yaw_rate_deg_s"]) == pytest.approx(impulse * arm / j_a, rel=1e-4)
+    assert abs(post["b"]["yaw_rate_deg_s"]) < 1e-3  # (a micrometre off centre: 1e-4 deg/s)
+
+
+@pytest.mark.xfail(strict=True, reason=(
+    "known, not fixed: the incremental model is ill-conditioned where one side of a flat-on-flat "
+    "contact is flush. e = 0: 2 nm either side of flush gives B's yaw rate -6.7 or -9.2 deg/s "
+    "(A 17.4 / 16.2); e = 0.3 (the unloading acts at the last step's point and plane): -53 or "
+    "+12 deg/s, post vx of A 4.75 or 3.51 m/s for 1 mm offsets. The corner lines at the chain "
+    "ends and the last step's plane are the suspects (issue 11's note)"))
+@pytest.mark.parametrize("e", [0.0, 0.3])
+def test_the_incremental_impact_of_a_front_on_a_rear_flush_on_one_side_is_continuous_in_the_offset(e):
+    """B's lateral position a nanometre either side of flush (which decides which outline the
+    overlap's side lies on) may change the post-impact state no more than a micrometre does."""
+    posts = {dy: recon.simulate(_flush_scene("incremental", 0.2 + dy, e)).impacts[0].post
+             for dy in (-1e-6, -2e-9, 0.0, 2e-9, 1e-6)}
+    ref = posts[0.0]
+    for dy, post in posts.items():
+        for vid in ("a", "b"):
+            assert post[vid]["vx"] == pytest.approx(ref[vid]["vx"], abs=0.05), (dy, vid)
+            assert post[vid]["vy"] == pytest.approx(ref[vid]["vy"], abs=0.05), (dy, vid)
+            assert post[vid]["yaw_rate_deg_s"] == pytest.approx(ref[vid]["yaw_rate_deg_s"], abs=2.0), (dy, vid)

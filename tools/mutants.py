@@ -361,9 +361,8 @@ MUTANTS: tuple[Mutant, ...] = (
     _m("M107", KERNELS, "the corner lines along a shared side kept in the transverse lines (the interface folds)",
        ("        if (skip_first and i == 1 and n > 2) or (skip_last and i == n - 2 and n > 2):\n            continue\n",
         "")),
-    _m("M108", RIGID, "the rigid first contact's depth of a contact with shared sides: half the penetration",
-       ("            penetration += float(np.abs(rel_s[:, 0] * u[1] - rel_s[:, 1] * u[0]).max())",
-        "            penetration += 0.0")),
+    _m("M108", RIGID, "the rigid first contact's plane always the chord (a flush side tilts it: the deepest corner chosen)",
+       ("    if len(sizes) > 1 and sizes[face] >= FLAT_FACE * sizes.sum():", "    if False:")),
 )
 
 

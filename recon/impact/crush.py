@@ -96,20 +96,20 @@ def boundary_chains(ring: np.ndarray, outline_a: np.ndarray, outline_b: np.ndarr
     alpha, beta : arrays
         Both from P to Q; ``alpha`` lies on A's boundary (inside B), ``beta`` on B's.
         Each edge of the ring is given to the outline it lies on (nearest by its midpoint).
-        An edge on both (within 1 nm: collinear faces, as the sides of two cars of one width in
-        line) is split at its middle, each half going with its neighbour on that side, so that
-        P and Q do not depend on rounding. With more than two changes of outline along the
+        Where both ends fall on edges that lie on both (within 1 nm: collinear faces, as the
+        sides of two cars of one width in line), those edges are split at their middle, each
+        half going with its neighbour on that side, so that P and Q do not depend on rounding. With more than two changes of outline along the
         ring, P and Q are the two change points farthest apart.
     """
     return kernels.boundary_chains(_ring(ring), _ring(outline_a), _ring(outline_b))
 
 
 def has_shared_edges(ring: np.ndarray, outline_a: np.ndarray, outline_b: np.ndarray) -> bool:
-    """Whether an edge of the overlap ring lies on both outlines (collinear faces, within
-    ``crush_kernels.SHARED_EDGE_GAP``): :func:`boundary_chains` then ends the chains in the middle
-    of such edges."""
+    """Whether :func:`boundary_chains` ends the chains in the middle of edges of the overlap that
+    lie on both outlines (collinear faces flush on both sides, within
+    ``crush_kernels.SHARED_EDGE_GAP``; see ``crush_kernels.splits_shared_edges``)."""
     owners = kernels.edge_owners(_ring(ring), _ring(outline_a), _ring(outline_b))
-    return bool((owners == 2).any()) and not bool((owners == 2).all())
+    return bool(kernels.splits_shared_edges(owners))
 
 
 def _ring(points: np.ndarray) -> np.ndarray:

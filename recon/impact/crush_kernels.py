@@ -56,23 +56,43 @@ def edge_owners(ring: np.ndarray, outline_a: np.ndarray, outline_b: np.ndarray) 
 
 
 @jit
+def splits_shared_edges(owners: np.ndarray) -> bool:
+    """Whether :func:`split_shared_edges` splits: there are shared edges, each alone between an
+    edge of A and an edge of B, and every change between A and B happens at one (both ends of
+    the chains on shared edges: two faces of one width flush on both sides). Otherwise (one
+    side flush, shared edges in a row or between edges of one outline) the nearer-outline rule
+    stands: each of its outcomes is the limit of a nearby overlap without shared edges."""
+    k = owners.shape[0]
+    shared = 0
+    for i in range(k):
+        before, after = owners[i - 1 if i > 0 else k - 1], owners[i + 1 if i + 1 < k else 0]
+        if owners[i] == 2:
+            shared += 1
+            if before == 2 or after == 2 or before == after:
+                return False
+        elif after != 2 and after != owners[i]:
+            return False  # A meets B at a vertex: not every change is at a shared edge
+    return 0 < shared < k
+
+
+@jit
 def split_shared_edges(ring: np.ndarray, owners: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """The ring with the midpoint of each edge on both outlines inserted, and each edge's outline
     (True for A): the first half of a shared edge goes with the nearest edge before it that is
     not shared, the second half with the nearest after it. So the chains change outline in the
     middle of a shared edge, whichever way rounding would have put it (a flat front meeting a
-    flat rear of the same width, in line, splits symmetrically). Without shared edges (or with
-    nothing but), the ring and the nearer-outline rule unchanged."""
+    flat rear of the same width, in line, splits symmetrically). Where
+    :func:`splits_shared_edges` says no, the ring and the nearer-outline rule unchanged."""
     k = ring.shape[0]
-    shared = 0
-    for i in range(k):
-        if owners[i] == 2:
-            shared += 1
-    if shared == 0 or shared == k:
+    if not splits_shared_edges(owners):
         on_a = np.empty(k, dtype=np.bool_)
         for i in range(k):
             on_a[i] = owners[i] != 0
         return ring, on_a
+    shared = 0
+    for i in range(k):
+        if owners[i] == 2:
+            shared += 1
     out = np.empty((k + shared, 2))
     on_a = np.empty(k + shared, dtype=np.bool_)
     r = 0

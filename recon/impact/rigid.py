@@ -65,14 +65,21 @@ def classical_impulse(g_t: float, g_n: float, w_tt: float, w_tn: float, w_nn: fl
     return sigma * mu * jn, jn
 
 
+#: a struck chain one of whose segments has at least this share of its length is that flat face
+FLAT_FACE = 0.9
+
+
 def first_contact(rings: list[np.ndarray], outline_a: np.ndarray, outline_b_in_a: np.ndarray,
                   detail: bool = False) -> tuple:
     """Default impact point and plane of the largest overlap, in A's body axes.
 
     The struck surface is the straighter of the two boundary chains (length over chord closest
-    to 1; B's on a tie); the plane is its chord, and the point is the deepest vertex of the
-    other (penetrating) chain projected onto that chord (the middle of the deepest vertices
-    when several are equally deep, as when a flat front meets a wall). With ``detail`` also the
+    to 1; B's on a tie); the plane is its chord, or, where one segment makes :data:`FLAT_FACE`
+    of it, that flat face (the chord of a face with a short run of a flush side beside it is
+    tilted by the run: a fraction of a degree that would choose the deepest corner); the point
+    is the deepest vertex of the other (penetrating) chain projected onto the plane (the middle
+    of the deepest vertices when several are equally deep, as when a flat front meets a wall or
+    a flat rear). With ``detail`` also the
     penetration depth [m] and whether the struck surface is B's.
     """
     alpha, beta = crush.boundary_chains(rings[0], outline_a, outline_b_in_a)
@@ -86,20 +93,25 @@ def first_contact(rings: list[np.ndarray], outline_a: np.ndarray, outline_b_in_a
         return float(np.linalg.norm(np.diff(chain, axis=0), axis=1).sum()) / length
 
     struck, other = (alpha, beta) if bend(alpha) < bend(beta) - 1e-9 else (beta, alpha)
-    u = chord / length
-    rel = other - p
+    u, origin = chord / length, p
+    # a struck surface that is one flat face with a short run beside it (a face flush with the
+    # other car's side, to within any amount): the plane is that face, not the chord, so that
+    # two parallel faces push square, through the middle of their common length
+    steps = np.diff(struck, axis=0)
+    sizes = np.hypot(steps[:, 0], steps[:, 1])
+    face = int(np.argmax(sizes))
+    if len(sizes) > 1 and sizes[face] >= FLAT_FACE * sizes.sum():
+        u = steps[face] / sizes[face]
+        if float(u @ chord) < 0.0:
+            u = -u
+        origin = struck[face]
+    rel = other - origin
     depth = np.abs(rel[:, 0] * u[1] - rel[:, 1] * u[0])
     # the deepest vertex; when several are as deep (a flat face on a flat face), their middle
     deepest = other[depth >= depth.max() * (1.0 - 1e-6) - 1e-12].mean(axis=0)
-    point = p + float((deepest - p) @ u) * u
+    point = origin + float((deepest - origin) @ u) * u
     if detail:
-        penetration = float(depth.max())
-        if crush.has_shared_edges(rings[0], outline_a, outline_b_in_a):
-            # P and Q lie midway along the faces' common sides, so the chord runs midway between
-            # the faces: the struck face lies beyond it, as deep as the other face is before it
-            rel_s = struck - p
-            penetration += float(np.abs(rel_s[:, 0] * u[1] - rel_s[:, 1] * u[0]).max())
-        return point, math.atan2(u[1], u[0]), penetration, struck is beta, deepest
+        return point, math.atan2(u[1], u[0]), float(depth.max()), struck is beta, deepest
     return point, math.atan2(u[1], u[0])
 
 
