@@ -171,7 +171,8 @@ def simulate(
             "road_mu": scene.road.mu,
             "gravity": scene.road.gravity,
             "mu": settings.mu,
-            "restitution": settings.restitution,
+            "restitution": settings.restitution if isinstance(settings.restitution, (int, float)) else
+            {"closing_speed": list(settings.restitution.closing_speed), "e": list(settings.restitution.e)},
             "interface_points": settings.interface_points,
             "max_duration": settings.max_duration,
             "duration": t_max,

@@ -33,6 +33,7 @@ from recon.geometry import as_outline, outline_polygon, polygonal_parts, rotatio
 from recon.geometry_kernels import clean_ring, clip_ears, is_clear_ring, ring_signed_area
 from recon.impact import crash3, crush
 from recon.impact import restitution as unloading
+from recon.scene.model import RestitutionLaw
 from recon.impact.base import ImpactStep, Participant
 from recon.impact.contact import DEGENERATE_SINE, a_to_b, a_to_world, overlap_rings
 
@@ -74,6 +75,7 @@ class IncrementalState:
     spring_phase: float = 0.0  #: [rad] of the unloading spring (pi/2: released)
     unloading_work: float = 0.0  #: [J] energy the unloading gave back so far
     rebound: float = 0.0  #: [m] how far the surfaces moved apart while the unloading pushed
+    e: float | None = None  #: [-] this impact's restitution (set at its first contact step)
     last_point: np.ndarray | None = None  #: [m] last impact point, A's body axes
     last_plane: float = 0.0  #: [rad] last impact plane, relative to A's heading
     #: what the last step knew of the outlines it returned, by role ("a", "b"): a cache, so that
@@ -107,6 +109,11 @@ def _outline_shape(state: IncrementalState, role: str, outline: np.ndarray) -> _
     return shape
 
 
+def _restitution_setting(value):  # type: ignore[no-untyped-def]
+    """The ``[impact] restitution`` as a model holds it: a float, or the RestitutionLaw as is."""
+    return float(value) if isinstance(value, (int, float)) else value
+
+
 @dataclass(frozen=True)
 class IncrementalImpact:
     """The paper's impact: linear-plastic bodies, moving impact point, Coulomb friction.
@@ -129,13 +136,15 @@ class IncrementalImpact:
     interface_tolerance: float = crush.INTERFACE_TOLERANCE
     kept_tolerance: float = crush.KEPT_TOLERANCE
     name: str = "incremental"
-    restitution: float = 0.0  #: e of the unloading law (:mod:`recon.impact.restitution`); 0 = plastic
+    #: e of the unloading law (:mod:`recon.impact.restitution`); 0 = plastic; or a RestitutionLaw
+    #: (e against the closing speed, fixed for each impact at its first contact step)
+    restitution: float | RestitutionLaw = 0.0
 
     @classmethod
     def from_settings(cls, settings: object) -> IncrementalImpact:
         """Build from the scene's ``[impact]`` settings."""
         return cls(mu=float(settings.mu), interface_points=int(settings.interface_points),
-                   restitution=float(getattr(settings, "restitution", 0.0)))
+                   restitution=_restitution_setting(getattr(settings, "restitution", 0.0)))
 
     def start(self, a: Participant, b: Participant) -> IncrementalState:
         """Begin an impact."""
@@ -156,7 +165,7 @@ class IncrementalImpact:
             if state.phase == UNLOADING:
                 return self._unloading_step(state, a, b, dt)
             return ImpactStep(contact=False, finished=True, impulse=np.zeros(2))
-        if not state.face_names and (state.faces is not None or self.restitution > 0.0):
+        if not state.face_names and (state.faces is not None or unloading.is_elastic(self.restitution)):
             self._choose_faces(state, a, b, rings)
         if state.faces is None:  # the paper's single k per vehicle, Eqs. (6)-(9)
             share_a = crush.crush_share(a.stiffness, b.stiffness)
@@ -189,7 +198,9 @@ class IncrementalImpact:
         g_n = float(g @ n)
         j_t, j_n = crush.contact_impulse(float(g @ t), g_n, w_tt, w_tn, w_nn, normal_force * dt, self.mu)
         compressing = j_n > 0.0 and j_n >= normal_force * dt * (1.0 - 1e-9)
-        if self.restitution > 0.0:
+        if unloading.is_elastic(self.restitution):
+            if state.e is None:  # this impact's e, from its closing speed at first contact
+                state.e = unloading.restitution_at(self.restitution, g_n)
             state.last_point, state.last_plane = point_a, plane_a
             j_t, j_n, compressing = self._restitution(state, float(g @ t), g_n, w_tt, w_tn, w_nn, j_t, j_n,
                                                       compressing, normal_force, dt)
@@ -285,7 +296,8 @@ class IncrementalImpact:
         """The spring's impulse ``(J_n, J_t)`` this step, from the relative velocity ``(g_t, g_n)`` left
         after any plastic impulse: the linear-spring release of the rest of ``e P_c``, within the
         energy budget ``e^2 W_c``. Advances the unloading's state."""
-        release = self.restitution * state.compression_impulse
+        e = state.e if state.e is not None else unloading.restitution_at(self.restitution, 0.0)
+        release = e * state.compression_impulse
         given = state.release  # the spring's impulse so far
         if release <= given * (1.0 + 1e-12):
             state.phase = DONE
@@ -294,7 +306,7 @@ class IncrementalImpact:
         phase = math.asin(min(1.0, given / release))
         j, _ = unloading.unloading_impulse(release, state.peak_force, phase, dt)
         j = min(j, release - given)
-        budget = unloading.unloading_budget(self.restitution, state.compression_work) * (1.0 + 1e-9)
+        budget = unloading.unloading_budget(e, state.compression_work) * (1.0 + 1e-9)
 
         def given_back(jn: float) -> float:  # energy the spring's impulse jn puts into the relative motion
             jt = crush.friction_impulse(g_t, w_tt, w_tn, jn, self.mu)

@@ -29,13 +29,45 @@ Energy is never created (Stronge's energetic bound as a guard)
     so the pair's kinetic energy after the impact never exceeds that before it.
 
 ``e = 0`` (the default) skips all of this: the paper's plastic model, bit for bit.
+
+A speed-dependent e
+    ``restitution = { closing_speed = [...], e = [...] }`` gives e against the closing speed: the
+    normal approach speed at the impact point at the impact's first contact step, linear between
+    the rows and constant beyond the ends (:func:`restitution_at`). The measurements behind such
+    a table show e falling as the closing speed rises: 0.2-0.4 in bumper impacts of 2-5 mph and
+    about 0.1 at medium and high speeds (SAE 931842); Antonetti (SAE 980552) estimates e of
+    car-to-car impacts from the closing speed. The table is the user's, from their source: recon
+    ships none. Each impact takes one e, fixed at its first contact.
 """
 
 from __future__ import annotations
 
 import math
 
-__all__ = ["unloading_impulse", "normal_work", "unloading_budget"]
+__all__ = ["unloading_impulse", "normal_work", "unloading_budget", "restitution_at", "is_elastic"]
+
+
+def restitution_at(restitution, closing_speed: float) -> float:  # type: ignore[no-untyped-def]
+    """e for an impact of this closing speed [m/s]: ``restitution`` itself if it is a number, else
+    the :class:`~recon.scene.model.RestitutionLaw` interpolated linearly (constant beyond its ends)."""
+    if isinstance(restitution, (int, float)):
+        return float(restitution)
+    speeds, values = restitution.closing_speed, restitution.e
+    v = abs(float(closing_speed))
+    if v <= speeds[0]:
+        return float(values[0])
+    for i in range(1, len(speeds)):
+        if v <= speeds[i]:
+            w = (v - speeds[i - 1]) / (speeds[i] - speeds[i - 1])
+            return float(values[i - 1] + w * (values[i] - values[i - 1]))
+    return float(values[-1])
+
+
+def is_elastic(restitution) -> bool:  # type: ignore[no-untyped-def]
+    """Whether any impact can rebound: a number above 0, or a law with some e above 0."""
+    if isinstance(restitution, (int, float)):
+        return restitution > 0.0
+    return any(e > 0.0 for e in restitution.e)
 
 
 def unloading_impulse(release: float, peak_force: float, phase: float, dt: float) -> tuple[float, float]:

@@ -33,7 +33,9 @@ import numpy as np
 from recon.impact import crush
 from recon.impact.base import ImpactStep, Participant
 from recon.impact.contact import a_to_world, overlap_rings
+from recon.impact.restitution import restitution_at
 from recon.impact.resting_contact import contact_manifold, resting_impulses, resultant
+from recon.scene.model import RestitutionLaw
 
 __all__ = ["RigidImpact", "classical_impulse", "first_contact"]
 
@@ -120,7 +122,7 @@ class RigidImpact:
     """Classical rigid-body impulse: restitution ``e``, friction ``mu``, one fixed point."""
 
     mu: float = 0.5
-    restitution: float = 0.0
+    restitution: float | RestitutionLaw = 0.0  #: e, or e against the closing speed (fixed at the first impulse)
     impact_point: tuple[float, float] | None = None  #: [m] global; None = first contact
     impact_plane_deg: float | None = None  #: [deg] CCW from +x; None = struck surface
     name: str = "rigid"
@@ -128,7 +130,8 @@ class RigidImpact:
     @classmethod
     def from_settings(cls, settings: object) -> RigidImpact:
         """Build from the scene's ``[impact]`` settings."""
-        return cls(mu=float(settings.mu), restitution=float(settings.restitution),
+        e = settings.restitution
+        return cls(mu=float(settings.mu), restitution=float(e) if isinstance(e, (int, float)) else e,
                    impact_point=settings.impact_point, impact_plane_deg=settings.impact_plane_deg)
 
     def start(self, a: Participant, b: Participant) -> dict:
@@ -142,7 +145,7 @@ class RigidImpact:
         if not rings:
             return ImpactStep(contact=False, finished=True, impulse=np.zeros(2))
         if state.get("applied"):
-            return self.resting_step(a, b, b_in_a, rings, dt)
+            return self.resting_step(a, b, b_in_a, rings, dt, state.get("e"))
         point_a, plane_a, depth, b_struck, vertex_a = first_contact(rings, a.outline, b_in_a, detail=True)
         point = a_to_world(point_a[None, :], a)[0]
         plane = plane_a + a.angle
@@ -171,12 +174,13 @@ class RigidImpact:
         g = crush.sliding_velocity(a.velocity, a.yaw_rate, r_a, b.velocity, b.yaw_rate, r_b)
         w = crush.effective_compliance(a.mass, a.yaw_inertia, r_a, b.mass, b.yaw_inertia, r_b, t, n)
         g_n = float(g @ n)
-        j_t, j_n = classical_impulse(float(g @ t), g_n, *w, self.restitution, self.mu)
+        state["e"] = restitution_at(self.restitution, g_n)  # this impact's e, from its closing speed
+        j_t, j_n = classical_impulse(float(g @ t), g_n, *w, state["e"], self.mu)
         return ImpactStep(contact=True, finished=True, impulse=j_t * t + j_n * n, point=point,
                           plane_angle=plane, approach_speed=g_n, rewind=tau)
 
     def resting_step(self, a: Participant, b: Participant, b_in_a: np.ndarray, rings: list[np.ndarray],
-                     dt: float) -> ImpactStep:
+                     dt: float, e: float | None = None) -> ImpactStep:
         """One step of the lasting contact after the first impulse: impulse pairs at every contact
         point of every overlap polygon (:mod:`recon.impact.resting_contact`), acting from the
         start of the step (``rewind = dt``), returned as their resultant."""
@@ -188,7 +192,7 @@ class RigidImpact:
         a0, b0 = _rewound(a, dt), _rewound(b, dt)
         solution = resting_impulses(points, a.mass, a.yaw_inertia, a0.position, a.velocity, a.yaw_rate,
                                     b.mass, b.yaw_inertia, b0.position, b.velocity, b.yaw_rate, dt,
-                                    self.restitution, self.mu)
+                                    restitution_at(self.restitution, 0.0) if e is None else e, self.mu)
         impulse, point = resultant(points, solution)
         main = points[0].normal  # the largest overlap's: the step's impact plane
         return ImpactStep(contact=True, finished=True, impulse=impulse, point=point,

@@ -124,6 +124,8 @@ def _setting_source(document: dict | None, table_name: str, key: str, value: obj
     if document is None:
         return "scene"
     written = _doc_value(document, table_name, key)
+    if isinstance(written, dict) and isinstance(value, dict):
+        return "scene"  # (a table as written, its speeds perhaps with units: as read)
     if written is None:
         from recon.scene import fields as F
 
@@ -142,6 +144,18 @@ def _setting_source(document: dict | None, table_name: str, key: str, value: obj
     return "scene" if written == value else "command line"
 
 
+def _restitution_cell(value: object) -> str:
+    """A number, or a speed-dependent law as its rows (closing speed in m/s: e)."""
+    if isinstance(value, dict):
+        rows = ", ".join(f"{_num_text(v)} m/s: {_num_text(e)}" for v, e in zip(value["closing_speed"], value["e"]))
+        return esc(f"against the closing speed ({rows})")
+    return quantity(value, "g")  # type: ignore[arg-type]
+
+
+def _num_text(x: float) -> str:
+    return format(float(x), "g")
+
+
 def settings_table(result: dict) -> str:
     """The run's settings, tagged default / command line."""
     s = result["settings"]
@@ -151,7 +165,7 @@ def settings_table(result: dict) -> str:
         ("impact model", esc(s.get("impact_model", "")), _setting_source(doc, "impact", "model", s.get("impact_model"))),
         ("impact time step", ms(s["dt_impact"]), _setting_source(doc, "impact", "dt", s["dt_impact"], "s")),
         ("friction between the bodies μ", quantity(s.get("mu"), "g"), _setting_source(doc, "impact", "mu", s.get("mu"))),
-        ("restitution (rigid model only)", quantity(s.get("restitution"), "g"),
+        ("restitution e (0: plastic)", _restitution_cell(s.get("restitution")),
          _setting_source(doc, "impact", "restitution", s.get("restitution"))),
         ("interface lines", quantity(s.get("interface_points"), "d"),
          _setting_source(doc, "impact", "interface_points", s.get("interface_points"))),

@@ -264,6 +264,6 @@ def _target(data: dict, name: str, path: str, label: str):  # type: ignore[no-un
         target = resolve(data, name, path)
     except SceneError as err:
         raise SceneError(path, label, err.reason) from None
-    if target is not None and target.kind not in (F.NUMBER, F.POINT, F.STIFFNESS):
+    if target is not None and target.kind not in (F.NUMBER, F.POINT, F.STIFFNESS, F.RESTITUTION):
         raise SceneError(path, label, f"names {target.key!r}, which is not a number; an unknown must be a number")
     return target

@@ -60,6 +60,7 @@ __all__ = [
     "FREE_TABLE",
     "STIFFNESS",
     "NUMBERS",
+    "RESTITUTION",
     "table",
     "field_named",
 ]
@@ -104,6 +105,7 @@ FREE_TABLE = "free_table"  #: a table of numbers whose keys are not declared (``
 #: per face ``{front, rear, side}`` (``left``/``right`` may replace ``side``)
 STIFFNESS = "stiffness"
 NUMBERS = "numbers"  #: ``[a, b, ...]``, ``min_items`` .. ``max_items`` numbers in the field's unit
+RESTITUTION = "restitution"  #: a number, or the table of :data:`RESTITUTION_LAW` (e against closing speed)
 
 
 @dataclass(frozen=True)
@@ -237,8 +239,10 @@ IMPACT = Table("impact", "the impact model and its settings", (
     Field("mu", NUMBER, "Coulomb friction between the bodies (Eq. 5)", default=0.5, ge=0.0, le=2.0),
     Field("dt", NUMBER, "impact time step (the paper's delta t)", unit="s", default=1e-3, ge=1e-5, le=0.05,
           field_units=("ms",)),
-    Field("restitution", NUMBER, "e: rigid, Newton's along the normal; incremental, the unloading law (the "
-          "rebound's normal impulse is e times the compression's)", default=0.0, ge=0.0, le=1.0),
+    Field("restitution", RESTITUTION, "e: rigid, Newton's along the normal; incremental, the unloading law (the "
+          "rebound's normal impulse is e times the compression's); or { closing_speed = [...], e = [...] }: e "
+          "against the closing speed at first contact, linear between rows", default=0.0, ge=0.0, le=1.0,
+          table="impact.restitution"),
     Field("max_duration", NUMBER, 'an impact still going after this long is ended and reported '
           '(ended_by = "max_duration")', unit="s", default=0.5, ge=1e-3, le=MAX_DURATION),
     Field("interface_points", INTEGER, "evenly spaced transverse lines of the interface, added to those "
@@ -409,6 +413,14 @@ CRASH3 = Table("vehicles.stiffness", "CRASH3 coefficients of a face: F / w = A +
           unit="N/m^2", ge=100.0, le=1e10, field_units=("N/cm^2", "lbf/in^2")),
 ))
 
+RESTITUTION_LAW = Table("impact.restitution", "a speed-dependent restitution: e falls as the closing speed "
+                        "rises (SAE 931842; Antonetti, SAE 980552)", (
+    Field("closing_speed", NUMBERS, "closing speeds at the impact point at first contact, increasing", unit="m/s",
+          ge=0.0, le=100.0, min_items=2, max_items=50, field_units=_SPEED_UNITS),
+    Field("e", NUMBERS, "the restitution at each closing speed (constant beyond the first and the last)",
+          ge=0.0, le=1.0, min_items=2, max_items=50),
+))
+
 WHEEL_TABLE = Table("vehicles.wheels", "wheel states by wheel", (
     Field("all", WHEEL_STATE, "the state of every wheel not named", default="unlocked"),
 ) + tuple(Field(w, WHEEL_STATE, f"the {w.replace('_', ' ')} wheel", default=None, default_text="all")
@@ -501,7 +513,7 @@ TOP = (SCENE, IMPACT, SIMULATION, ROAD, VEHICLES, PLACEMENT, OBSTACLES, EVIDENCE
 
 #: Every table by its dotted path.
 TABLES: dict[str, Table] = {t.path: t for t in TOP + (ZONES, AFTER_IMPACT, PRE_IMPACT, WHEEL_TABLE, CRASH3,
-                                                      CRUSH_PROFILE)}
+                                                      CRUSH_PROFILE, RESTITUTION_LAW)}
 
 #: A vehicle file (``use = "vehicles/x.toml"``) holds one ``[vehicle]`` table of these keys.
 VEHICLE_FILE_KEYS = tuple(f.key for f in VEHICLES.fields if f.key != "use")

@@ -26,6 +26,8 @@ def _unit(f: Field) -> str:
         return F.UNIT_TEXT.get(f.unit, f.unit)
     if f.kind == F.STIFFNESS:
         return "N/m^2, or A N/m and B N/m^2"
+    if f.kind == F.RESTITUTION:
+        return "-, or m/s and -"
     if f.kind == F.ROWS:
         return "s, deg, -"
     if f.kind == F.WHEEL_STATE or f.kind == F.WHEELS:
@@ -77,6 +79,8 @@ def _bounds(f: Field) -> str:
         return f"{f.min_items} .. {f.max_items} numbers, each in {text}"
     if f.kind == F.STIFFNESS:
         return f"k in {text}; A in [0, 1e8], B in {text}"
+    if f.kind == F.RESTITUTION:
+        return f"{text}; a table: 2 .. 50 rows"
     return text
 
 
@@ -99,7 +103,7 @@ def _rows(table: Table) -> list[str]:
 def markdown_table() -> str:
     """The table of every scene key: table, key, unit, default, bounds, meaning."""
     lines = ["| table | key | unit | default | bounds | meaning |", "|---|---|---|---|---|---|"]
-    order = [F.SCENE, F.IMPACT, F.SIMULATION, F.ROAD, F.ZONES, F.VEHICLES, F.CRASH3, F.WHEEL_TABLE,
+    order = [F.SCENE, F.IMPACT, F.RESTITUTION_LAW, F.SIMULATION, F.ROAD, F.ZONES, F.VEHICLES, F.CRASH3, F.WHEEL_TABLE,
              F.AFTER_IMPACT, F.PRE_IMPACT, F.PLACEMENT, F.OBSTACLES, F.EVIDENCE, F.CRUSH_PROFILE]
     for table in order:
         lines.extend(_rows(table))

@@ -100,6 +100,10 @@ def _value(f: Field) -> dict[str, Any]:
                  "properties": {k: face for k in F.STIFFNESS_FACES}, "additionalProperties": False,
                  "required": ["front", "rear"]}
         out = {"anyOf": [_number(f), crash3, faces]}
+    elif kind == F.RESTITUTION:
+        law = _table(F.TABLES[f.table])
+        law["required"] = ["closing_speed", "e"]
+        out = {"anyOf": [_number(f), law]}
     elif kind == F.NUMBERS:
         out = {"type": "array", "items": _number(f), "minItems": f.min_items}
         if f.max_items:

@@ -15,6 +15,7 @@ __all__ = [
     "WHEELS",
     "AfterImpact",
     "PreImpact",
+    "RestitutionLaw",
     "Obstacle",
     "Chassis",
     "FrictionZone",
@@ -254,13 +255,24 @@ IMPACT_DEFAULTS = {
 
 
 @dataclass(frozen=True)
+class RestitutionLaw:
+    """``[impact] restitution = { closing_speed = [...], e = [...] }``: the restitution against the
+    closing speed (the normal approach speed at the impact point at first contact), linear between
+    the rows and constant beyond the first and the last (:func:`recon.impact.restitution.restitution_at`)."""
+
+    closing_speed: tuple[float, ...]  #: [m/s] strictly increasing, >= 0
+    e: tuple[float, ...]  #: [-] in [0, 1], one per closing speed
+
+
+@dataclass(frozen=True)
 class ImpactSettings:
     """The ``[impact]`` table."""
 
     model: str = IMPACT_DEFAULTS["model"]  #: "incremental" | "rigid" | a registered name
     mu: float = IMPACT_DEFAULTS["mu"]  #: [-] Coulomb friction between the bodies, Eq. (5)
     dt: float = IMPACT_DEFAULTS["dt"]  #: [s] impact time step (the paper's Delta t)
-    restitution: float = IMPACT_DEFAULTS["restitution"]  #: [-] rigid: Newton's e; incremental: the unloading law
+    #: [-] rigid: Newton's e; incremental: the unloading law; or e against the closing speed
+    restitution: float | RestitutionLaw = IMPACT_DEFAULTS["restitution"]
     max_duration: float = IMPACT_DEFAULTS["max_duration"]  #: [s] an impact longer than this is cut and reported
     interface_points: int = IMPACT_DEFAULTS["interface_points"]  #: transverse lines of the interface
     impact_point: Point | None = None  #: [m] rigid model: global point of the impulse (default: first contact)

@@ -128,7 +128,7 @@ def _unit_label(f: F.Field) -> str:
 _UNITS: dict[str, str] = {}
 for _table in F.TABLES.values():
     for _field in _table.fields:
-        if _field.kind in (F.NUMBER, F.POINT, F.INTEGER, F.STIFFNESS):
+        if _field.kind in (F.NUMBER, F.POINT, F.INTEGER, F.STIFFNESS, F.RESTITUTION):
             _UNITS.setdefault(_field.key, _unit_label(_field))
 
 

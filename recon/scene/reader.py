@@ -437,6 +437,29 @@ def read_stiffness(doc: Doc, key: str, value: object, f: Field, warnings: list[s
     return Stiffness(front=by_face["front"], rear=by_face["rear"], left=left, right=right)  # type: ignore[arg-type]
 
 
+def read_restitution(doc: Doc, key: str, value: object, f: Field) -> Any:
+    """``restitution``: a number in [0, 1], or ``{ closing_speed = [...], e = [...] }`` of one length,
+    the speeds strictly increasing (a :class:`~recon.scene.model.RestitutionLaw`)."""
+    from recon.scene.model import RestitutionLaw
+
+    if not isinstance(value, dict):
+        return read_number(doc, key, value, f)
+    sub = doc.sub(key, value)
+    sub.check_keys(F.RESTITUTION_LAW.keys, F.RESTITUTION_LAW)
+    for k in F.RESTITUTION_LAW.keys:
+        if k not in value:
+            raise sub.error(None, f"missing {k!r}: a speed-dependent restitution gives closing_speed = [...] and "
+                                  "e = [...], one e per speed (or give one number)")
+    v = read_table(sub, F.RESTITUTION_LAW)
+    speeds, es = tuple(float(x) for x in v["closing_speed"]), tuple(float(x) for x in v["e"])
+    if len(speeds) != len(es):
+        raise sub.error("e", f"must have one value per closing speed: {len(speeds)} speeds, {len(es)} values")
+    for i in range(1, len(speeds)):
+        if not speeds[i] > speeds[i - 1]:
+            raise sub.error("closing_speed", f"must increase: {show(speeds[i - 1])} m/s then {show(speeds[i])} m/s")
+    return RestitutionLaw(speeds, es)
+
+
 def _ab(face: Any) -> tuple[float, float]:
     return face.A, face.B
 
@@ -491,6 +514,8 @@ def _read_value(doc: Doc, f: Field, value: object, warnings: list[str] | None) -
         return read_stiffness(doc, key, value, f, warnings)
     if kind == F.NUMBERS:
         return read_numbers(doc, key, value, f)
+    if kind == F.RESTITUTION:
+        return read_restitution(doc, key, value, f)
     if kind == F.TABLE:
         if not isinstance(value, dict):
             raise doc.error(key, f"must be a table [{key}], got {type_name(value)}")
