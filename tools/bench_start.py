@@ -1,5 +1,5 @@
 """What a command costs in a fresh process (wall time, best of ``--repeat``, the OS file cache
-warm after the first round): ``import recon``, ``recon models``, ``recon check`` and ``recon run``
+warm after the first round, each tree's bytecode compiled first as an installed package's is): ``import recon``, ``recon models``, ``recon check`` and ``recon run``
 of the paper scene with its pictures and with ``--no-pictures``. The floor is printed too: a
 bare interpreter, and one that imports numpy and shapely, which reading a scene needs.
 
@@ -60,6 +60,10 @@ def main() -> None:
     print(load_average())
     with open_trees(args.base) as (new, base), tempfile.TemporaryDirectory() as tmp:
         trees = [t for t in (new, base) if t is not None]
+        for tree in trees:  # the bytecode an installed package has (pip compiles it; PYTHONDONTWRITEBYTECODE
+            # would otherwise leave every edited module to be compiled again in every process)
+            subprocess.run([sys.executable, "-m", "compileall", "-q", "recon"], env=tree.env(), cwd=tree.path,
+                           capture_output=True, check=True)
         table = commands(str(Path(tmp) / "out"))
         times: dict = {(t.label, label): [] for t in trees for label, _, _ in table}
         for _ in range(args.repeat + 1):  # the first round warms the file cache and is dropped
