@@ -124,8 +124,12 @@ def test_a_flat_front_on_a_narrower_flat_rear_flush_on_one_side_is_the_closed_fo
     "known, not fixed: the incremental model is ill-conditioned where one side of a flat-on-flat "
     "contact is flush. e = 0: 2 nm either side of flush gives B's yaw rate -6.7 or -9.2 deg/s "
     "(A 17.4 / 16.2); e = 0.3 (the unloading acts at the last step's point and plane): -53 or "
-    "+12 deg/s, post vx of A 4.75 or 3.51 m/s for 1 mm offsets. The corner lines at the chain "
-    "ends and the last step's plane are the suspects (issue 11's note)"))
+    "+12 deg/s, post vx of A 4.75 or 3.51 m/s for 1 mm offsets: the last steps crush slivers "
+    "along B's side and the spring pushes along their plane. Tried: the spring along the "
+    "compression's impulse-weighted mean plane and point (effective e 0.29 at every offset) "
+    "worsens RICSAC (impulse mean -3.0 -> -4.6 %); Eq. 11 without the interface's end runs along "
+    "the overlap's boundary fixes e = 0 (B's yaw -6.9 .. -7.5 deg/s) but moves ordinary impacts "
+    "(fit_crossing 4.9 deg): both wait for validation"))
 @pytest.mark.parametrize("e", [0.0, 0.3])
 def test_the_incremental_impact_of_a_front_on_a_rear_flush_on_one_side_is_continuous_in_the_offset(e):
     """B's lateral position a nanometre either side of flush (which decides which outline the
