@@ -55,10 +55,7 @@ class StateReader:
         if parts is not None and rows:
             try:
                 ffi, lib, get, _ = parts
-                data = ffi.new("pmBatchedData *")
-                data.fields = _STATE.value
-                data.floatArray = self._buffer._float_arr
-                data.intArray = self._buffer._int_arr
+                data = _batched_data(ffi, _STATE, self._buffer)
                 array = self._buffer._float_arr
                 view = np.frombuffer(ffi.buffer(array.arr, 8 * array.num), dtype=np.float64).reshape(rows, 6)
                 fast = (lib.cpSpaceEachBody, space._space, get, data, array, array.arr, view)
@@ -87,6 +84,15 @@ class StateReader:
         return self._read_fast() if self._fast is not None else self._public()
 
 
+def _batched_data(ffi, fields, buffer):  # type: ignore[no-untyped-def]
+    """pymunk.batch's C request for ``fields`` into (or out of) ``buffer``'s arrays."""
+    data = ffi.new("pmBatchedData *")
+    data.fields = fields.value
+    data.floatArray = buffer._float_arr
+    data.intArray = buffer._int_arr
+    return data
+
+
 class ForceWriter:
     """``out`` -- a ``(rows, 3)`` array of force x, y and torque -- and ``write()``, which sets
     every body's force and torque from it (pymunk's velocity update consumes and zeroes them)."""
@@ -101,10 +107,7 @@ class ForceWriter:
         if parts is not None and rows:
             try:
                 ffi, lib, _, put = parts
-                data = ffi.new("pmBatchedData *")
-                data.fields = _FORCE.value
-                data.floatArray = self._buffer._float_arr
-                data.intArray = self._buffer._int_arr
+                data = _batched_data(ffi, _FORCE, self._buffer)
                 self._fast = (lib.cpSpaceEachBody, space._space, put, data, self._buffer._float_arr)
             except (AttributeError, TypeError):  # pragma: no cover - another pymunk
                 self._fast = None
