@@ -64,6 +64,7 @@ LAW_TESTS = (
     "tests/test_near_contact.py",
     "tests/test_impact_laws.py",
     "tests/test_crash3_restitution.py",
+    "tests/test_restitution_law.py",
     "tests/test_paper_findings.py",
     "tests/test_vehicle_motion.py",
     "tests/test_many_bodies.py",
@@ -165,7 +166,7 @@ MUTANTS: tuple[Mutant, ...] = (
     _m("M28", RIGID, "a given impact plane's normal not turned to point from A into B",
        ("if float(n @ n_default) < 0.0:", "if False:")),
     _m("M29", RIGID, "[impact] restitution never reaching the rigid model",
-       ("return cls(mu=float(settings.mu), restitution=float(settings.restitution),",
+       ("return cls(mu=float(settings.mu), restitution=float(e) if isinstance(e, (int, float)) else e,",
         "return cls(mu=float(settings.mu), restitution=0.0,")),
     _m("M30", RIGID, "a sliding rigid impulse's friction along the sliding, not against it",
        ("        sigma = 1.0 if jt >= 0.0 else -1.0\n", "        sigma = -1.0 if jt >= 0.0 else 1.0\n")),
@@ -363,6 +364,8 @@ MUTANTS: tuple[Mutant, ...] = (
         "")),
     _m("M108", RIGID, "the rigid first contact's plane always the chord (a flush side tilts it: the deepest corner chosen)",
        ("    if len(sizes) > 1 and sizes[face] >= FLAT_FACE * sizes.sum():", "    if False:")),
+    _m("M109", UNLOADING, "a speed-dependent restitution read at the first row whatever the closing speed",
+       ("    v = abs(float(closing_speed))\n", "    v = 0.0\n")),
 )
 
 
