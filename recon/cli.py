@@ -155,6 +155,9 @@ def _main(argv: Sequence[str] | None) -> int:
 
             if uncached_kernels():
                 print(COMPILE_NOTICE, file=sys.stderr)
+                from recon.compiled import load_kernels
+
+                load_kernels()  # all of them now, so that no later run compiles (or says so) again
         if args.command == "run":
             return _run(args)
         if args.command == "check":

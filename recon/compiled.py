@@ -17,20 +17,30 @@ COMPILE_NOTICE = "recon: compiling the impact kernels for this machine (first ru
 
 
 def _entry_points() -> tuple:
+    """Every kernel recon calls from Python: those of every impact step (:func:`_impact_entry_points`)
+    and those only some impacts need (an outline past its vertex bound, a rigid first contact)."""
+    from recon import geometry_kernels as gk
+    from recon.impact import crush_kernels as ck
+
+    return _impact_entry_points() + (gk.clip_ears, ck.edge_owners)
+
+
+def _impact_entry_points() -> tuple:
+    """The kernels every incremental impact step and every engine step call from Python."""
     from recon import geometry_kernels as gk, proximity_kernels as pk, vehicle_kernels as vk
     from recon.impact import crush_kernels as ck
 
-    return (ck.split_ring, ck.splice, ck.simplify_kept, ck.impact_plane_angle, ck.impact_point, ck.boundary_chains, ck.edge_owners,
-            gk.is_simple_ring, gk.is_clear_ring, gk.clip_ears, gk.ring_signed_area, gk.rigid_transform,
-            gk.clean_ring, vk.tire_phase, vk.all_finite, vk.rest_candidates, pk.near_contact, pk.pack_outline,
-            pk.outlines_apart)
+    return (ck.split_ring, ck.splice, ck.simplify_kept, ck.impact_plane_angle, ck.impact_point, ck.boundary_chains,
+            gk.is_clear_ring, gk.ring_signed_area, gk.rigid_transform, gk.clean_ring, vk.tire_phase, vk.all_finite,
+            vk.rest_candidates, pk.near_contact, pk.pack_outline, pk.outlines_apart)
 
 
-def uncached_kernels() -> list[str]:
-    """Names of the kernels an impact step calls that the next process will have to compile:
-    no cache index on disk yet, or no cache at all (compiled in memory in every process)."""
+def uncached_kernels(impact_only: bool = False) -> list[str]:
+    """Names of the kernels recon calls (with ``impact_only``, those of every impact step) that the
+    next process will have to compile: no cache index on disk yet, or no cache at all (compiled in
+    memory in every process)."""
     missing = []
-    for kernel in _entry_points():
+    for kernel in (_impact_entry_points() if impact_only else _entry_points()):
         cache = getattr(kernel, "_cache", None)
         if type(cache).__name__ == "NullCache":
             missing.append(kernel.__name__)
@@ -66,7 +76,6 @@ def load_kernels() -> None:
     inter = split.interfaces[0]
     cut, kept = crush.splice_outline(a, inter[-1], inter[0], inter)
     crush.simplify_kept(cut, kept, 1e-3)
-    gk.is_simple_ring(cut)
     gk.is_clear_ring(cut, 1e-9)
     gk.clip_ears(np.ascontiguousarray(cut), 3, 1e-9)
     gk.ring_signed_area(cut)

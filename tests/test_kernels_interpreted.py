@@ -40,7 +40,7 @@ def test_the_kernels_an_impact_uses_are_cached_after_an_impact():
     from recon.compiled import uncached_kernels
 
     recon.simulate(recon.load_scene(PAPER).with_impact(dt=5e-3), stop_after_impact=True)
-    assert uncached_kernels() == []
+    assert uncached_kernels(impact_only=True) == []  # (the others: load_kernels, which the command calls)
 
 
 @pytest.mark.slow  # compiles every kernel afresh (about 15 s)
