@@ -166,7 +166,7 @@ MUTANTS: tuple[Mutant, ...] = (
     _m("M28", RIGID, "a given impact plane's normal not turned to point from A into B",
        ("if float(n @ n_default) < 0.0:", "if False:")),
     _m("M29", RIGID, "[impact] restitution never reaching the rigid model",
-       ("return cls(mu=float(settings.mu), restitution=float(e) if isinstance(e, (int, float)) else e,",
+       ("return cls(mu=float(settings.mu), restitution=restitution_setting(settings.restitution),",
         "return cls(mu=float(settings.mu), restitution=0.0,")),
     _m("M30", RIGID, "a sliding rigid impulse's friction along the sliding, not against it",
        ("        sigma = 1.0 if jt >= 0.0 else -1.0\n", "        sigma = -1.0 if jt >= 0.0 else 1.0\n")),

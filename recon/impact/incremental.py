@@ -109,11 +109,6 @@ def _outline_shape(state: IncrementalState, role: str, outline: np.ndarray) -> _
     return shape
 
 
-def _restitution_setting(value):  # type: ignore[no-untyped-def]
-    """The ``[impact] restitution`` as a model holds it: a float, or the RestitutionLaw as is."""
-    return float(value) if isinstance(value, (int, float)) else value
-
-
 @dataclass(frozen=True)
 class IncrementalImpact:
     """The paper's impact: linear-plastic bodies, moving impact point, Coulomb friction.
@@ -144,7 +139,7 @@ class IncrementalImpact:
     def from_settings(cls, settings: object) -> IncrementalImpact:
         """Build from the scene's ``[impact]`` settings."""
         return cls(mu=float(settings.mu), interface_points=int(settings.interface_points),
-                   restitution=_restitution_setting(getattr(settings, "restitution", 0.0)))
+                   restitution=unloading.restitution_setting(getattr(settings, "restitution", 0.0)))
 
     def start(self, a: Participant, b: Participant) -> IncrementalState:
         """Begin an impact."""

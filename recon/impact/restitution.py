@@ -44,7 +44,7 @@ from __future__ import annotations
 
 import math
 
-__all__ = ["unloading_impulse", "normal_work", "unloading_budget", "restitution_at", "is_elastic"]
+__all__ = ["unloading_impulse", "normal_work", "unloading_budget", "restitution_at", "is_elastic", "restitution_setting"]
 
 
 def restitution_at(restitution, closing_speed: float) -> float:  # type: ignore[no-untyped-def]
@@ -61,6 +61,11 @@ def restitution_at(restitution, closing_speed: float) -> float:  # type: ignore[
             w = (v - speeds[i - 1]) / (speeds[i] - speeds[i - 1])
             return float(values[i - 1] + w * (values[i] - values[i - 1]))
     return float(values[-1])
+
+
+def restitution_setting(value):  # type: ignore[no-untyped-def]
+    """``[impact] restitution`` as a model holds it: a float, or the RestitutionLaw as it is."""
+    return float(value) if isinstance(value, (int, float)) else value
 
 
 def is_elastic(restitution) -> bool:  # type: ignore[no-untyped-def]

@@ -33,7 +33,7 @@ import numpy as np
 from recon.impact import crush
 from recon.impact.base import ImpactStep, Participant
 from recon.impact.contact import a_to_world, overlap_rings
-from recon.impact.restitution import restitution_at
+from recon.impact.restitution import restitution_at, restitution_setting
 from recon.impact.resting_contact import contact_manifold, resting_impulses, resultant
 from recon.scene.model import RestitutionLaw
 
@@ -130,8 +130,7 @@ class RigidImpact:
     @classmethod
     def from_settings(cls, settings: object) -> RigidImpact:
         """Build from the scene's ``[impact]`` settings."""
-        e = settings.restitution
-        return cls(mu=float(settings.mu), restitution=float(e) if isinstance(e, (int, float)) else e,
+        return cls(mu=float(settings.mu), restitution=restitution_setting(settings.restitution),
                    impact_point=settings.impact_point, impact_plane_deg=settings.impact_plane_deg)
 
     def start(self, a: Participant, b: Participant) -> dict:

@@ -226,15 +226,18 @@ def draw_zones(ax: Axes, zones: list) -> list:
     return out
 
 
+def _data_per_point(ax: Axes) -> tuple[float, float]:
+    """Data units per typographic point along x and y in the axes as they are now."""
+    pos = ax.get_position()
+    w_in, h_in = ax.figure.get_size_inches()
+    (x0, x1), (y0, y1) = ax.get_xlim(), ax.get_ylim()
+    return ((x1 - x0) / max(pos.width * w_in * 72.0, 1e-9), (y1 - y0) / max(pos.height * h_in * 72.0, 1e-9))
+
+
 def _label_box(ax: Axes, x: float, y: float, text: str, fontsize: float, ha: str, va: str) -> tuple:
     """The data-space box ``(x0, y0, x1, y1)`` a one-line label would take (from the font size:
     a character is about 0.6 em wide), without drawing it."""
-    fig = ax.figure
-    pos = ax.get_position()
-    w_in, h_in = fig.get_size_inches()
-    (x0, x1), (y0, y1) = ax.get_xlim(), ax.get_ylim()
-    per_pt_x = (x1 - x0) / max(pos.width * w_in * 72.0, 1e-9)
-    per_pt_y = (y1 - y0) / max(pos.height * h_in * 72.0, 1e-9)
+    per_pt_x, per_pt_y = _data_per_point(ax)
     w, h = 0.6 * fontsize * len(text) * per_pt_x, 1.2 * fontsize * per_pt_y
     left = x - w / 2 if ha == "center" else (x - w if ha == "right" else x)
     bottom = y - h / 2 if va == "center" else (y - h if va == "top" else y)
@@ -249,12 +252,7 @@ def _free_spot(ax: Axes, x: float, y: float, text: str, fontsize: float, taken: 
                candidates: list[tuple[float, float, str, str]]) -> tuple[float, float, str, str] | None:
     """The first of ``candidates`` (offsets in points from (x, y), ha, va) whose label box
     overlaps none of ``taken``; it is then added to ``taken``. None when all are taken."""
-    fig = ax.figure
-    pos = ax.get_position()
-    w_in, h_in = fig.get_size_inches()
-    (x0, x1), (y0, y1) = ax.get_xlim(), ax.get_ylim()
-    per_pt_x = (x1 - x0) / max(pos.width * w_in * 72.0, 1e-9)
-    per_pt_y = (y1 - y0) / max(pos.height * h_in * 72.0, 1e-9)
+    per_pt_x, per_pt_y = _data_per_point(ax)
     for ox, oy, ha, va in candidates:
         cx, cy = x + ox * per_pt_x, y + oy * per_pt_y
         box = _label_box(ax, cx, cy, text, fontsize, ha, va)

@@ -394,12 +394,7 @@ def read_stiffness(doc: Doc, key: str, value: object, f: Field, warnings: list[s
     from recon.scene.model import FaceStiffness, Stiffness
 
     if not isinstance(value, dict):
-        number = read_number(doc, key, value, f)
-        if warnings is not None:
-            text = typical_warning(doc, key, value, number, f)
-            if text:
-                warnings.append(text)
-        return number
+        return _warned_number(doc, key, value, f, warnings)
     sub = doc.sub(key, value)
 
     def face(t: Doc, k: str | None, raw: object) -> FaceStiffness:
@@ -467,16 +462,21 @@ def _ab(face: Any) -> tuple[float, float]:
 # --------------------------------------------------------------------------- tables
 
 
+def _warned_number(doc: Doc, key: str, value: object, f: Field, warnings: list[str] | None) -> float:
+    """:func:`read_number`, and its :func:`typical_warning` (if any) added to ``warnings``."""
+    number = read_number(doc, key, value, f)
+    if warnings is not None:
+        text = typical_warning(doc, key, value, number, f)
+        if text:
+            warnings.append(text)
+    return number
+
+
 def _read_value(doc: Doc, f: Field, value: object, warnings: list[str] | None) -> Any:
     key = f.key
     kind = f.kind
     if kind == F.NUMBER:
-        number = read_number(doc, key, value, f)
-        if warnings is not None:
-            text = typical_warning(doc, key, value, number, f)
-            if text:
-                warnings.append(text)
-        return number
+        return _warned_number(doc, key, value, f, warnings)
     if kind == F.INTEGER:
         if type(value) is not int:
             raise doc.error(key, f"must be an integer, got {type_name(value)} {show(value)}")
