@@ -1,6 +1,8 @@
 """``recon validate PATH... --out DIR``: run scenes whose evidence is measured data and score it.
 
-Writes ``DIR/validation.csv``, ``DIR/summary.json``, ``DIR/validation.md`` and
+``--inverse`` runs the posterior of each test's speeds instead (:mod:`recon.analysis.inverse`) and
+writes ``DIR/inverse.csv``, ``inverse_summary.json``, ``validation.md`` and ``inverse.png``.
+Otherwise it writes ``DIR/validation.csv``, ``DIR/summary.json``, ``DIR/validation.md`` and
 ``DIR/validation.png`` (:func:`write_report`; the scores are :mod:`recon.analysis.validation`'s). ``--set NAME=VALUE`` (as in ``recon sweep``, one
 value each) applies to every scene. Exit 0 whatever the errors (it is a report); 2 on bad input
 (a missing file, a malformed scene, a bad ``--set``), with one line and nothing written.
@@ -33,6 +35,16 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
     )
     p.add_argument("paths", nargs="+", metavar="PATH", help="scene files or folders of them")
     p.add_argument("--out", required=True, metavar="DIR", help="output folder (created if missing)")
+    p.add_argument("--inverse", action="store_true",
+                   help="from the evidence to the speeds: each test's impact speeds become unknowns (one wide prior), "
+                        "the measured delta-V is left out, and the posterior is scored against the measured speeds: "
+                        "DIR/inverse.csv, inverse_summary.json, validation.md, inverse.png")
+    p.add_argument("--evidence", choices=("all", "damage"), default="all",
+                   help="with --inverse: everything but delta-V (all, default) or crush profiles and PDOF alone (damage)")
+    p.add_argument("--walkers", type=int, default=None, metavar="N", help="with --inverse: walkers of each posterior")
+    p.add_argument("--steps", type=int, default=2000, metavar="N", help="with --inverse: the most steps of each posterior")
+    p.add_argument("--seed", type=int, default=0, help="with --inverse: the posterior's seed")
+    p.add_argument("--workers", type=int, default=None, help="with --inverse: worker processes (default: every core)")
     p.add_argument("--set", dest="sets", action="append", default=[], metavar="NAME=VALUE",
                    help="a dotted scene key and one value, applied to every scene, e.g. impact.restitution=0 or "
                         "vehicles.v1.stiffness=350e3; repeat for more")
@@ -55,6 +67,10 @@ def run(args: argparse.Namespace) -> int:
             raise ReconError(f"--set {text!r}: {name} is already set by an earlier --set")
         overrides[name] = values[0]
     paths = scene_paths(args.paths)
+    if args.inverse:
+        if overrides:
+            raise ReconError("--set: not with --inverse (the staged tests are reconstructed as written)")
+        return _inverse(args, paths)
     for path in paths:  # every scene and every --set checked before anything runs
         from recon.plumbing.terminal import held_warnings
         from recon.scene.toml_loader import scene_from_dict
@@ -103,3 +119,44 @@ def write_report(out_dir: str | os.PathLike, scores: list[SceneScore], settings:
         files.text("validation.md", markdown(summary, settings))
         save_figure(validation_figure(rows, summary), files.path("validation.png"))
     return summary
+
+
+def _inverse(args: argparse.Namespace, paths: list) -> int:
+    """``recon validate --inverse``: a posterior per staged test, scored (:mod:`recon.analysis.inverse`)."""
+    from recon.analysis.inverse import inverse_csv, inverse_markdown, inverse_problem, inverse_scene, inverse_summary
+    from recon.plumbing.output_files import StagedFiles
+    from recon.plumbing.terminal import held_warnings
+    from recon.presentation.pictures.validation_plot import inverse_figure
+    from recon.render import save_figure
+    from recon.result.record import _finite
+
+    if args.steps < 1:
+        raise ReconError(f"--steps: must be >= 1, got {args.steps}")
+    if args.workers is not None and args.workers < 1:
+        raise ReconError(f"--workers: must be >= 1, got {args.workers}")
+    with held_warnings():
+        for path in paths:  # every scene checked before anything runs
+            inverse_problem(path, args.evidence)
+    rows, summaries = [], {}
+    for path in paths:
+        with held_warnings():
+            scene_rows, summary = inverse_scene(path, args.evidence, walkers=args.walkers, steps=args.steps,
+                                                seed=args.seed, workers=args.workers)
+        rows += scene_rows
+        summaries[Path(path).stem] = summary
+        verdict = "converged" if summary["converged"] else "NOT converged"
+        print(f"{Path(path).stem}: {verdict}, {summary['evaluations']} runs in {summary['seconds']:.0f} s: "
+              + ", ".join(f"{r.vehicle} median {r.median:.3g} m/s [{r.q05:.3g} to {r.q95:.3g}] against "
+                          f"{r.measured_speed:.3g}" for r in scene_rows))
+    result = inverse_summary(rows, args.evidence, summaries)
+    with StagedFiles(args.out) as files:
+        files.text("inverse.csv", inverse_csv(rows))
+        files.text("inverse_summary.json", json.dumps(_finite(result), indent=1, allow_nan=False) + "\n")
+        files.text("validation.md", "# Validation\n\n" + inverse_markdown(result))
+        save_figure(inverse_figure(rows, result), files.path("inverse.png"))
+    a = result["all"]
+    print(f"wrote {Path(args.out) / 'inverse.csv'} ({len(rows)} vehicles), inverse_summary.json, validation.md, "
+          f"inverse.png: impact-speed error of the median {a['mean_abs_relative_error_pct'] or float('nan'):.1f} % mean "
+          f"absolute; 90 % interval covers {a['covered']} of {a['n']}; mean width "
+          f"{a['mean_width_pct'] or float('nan'):.1f} %; {a['converged']} of {a['n']} from converged posteriors")
+    return 0

@@ -10,7 +10,7 @@ from collections.abc import Sequence
 
 from matplotlib.figure import Figure
 
-__all__ = ["validation_figure", "PANELS"]
+__all__ = ["validation_figure", "inverse_figure", "PANELS"]
 
 #: (quantity, title, unit) in panel order; a quantity with no rows gets no panel
 PANELS = (
@@ -86,4 +86,29 @@ def validation_figure(rows: Sequence, summary: dict) -> Figure:
     settings = ", ".join(summary.get("settings") or []) or "the scene files as written"
     fig.suptitle(f"recon against the measurement ({settings}); dashed: equal; dotted: a factor 1.5", fontsize=9)
     fig.tight_layout(rect=(0, 0, 1, 0.96))
+    return fig
+
+
+def inverse_figure(rows: list, summary: dict) -> Figure:
+    """recon validate --inverse: each vehicle's 90 % credible interval of its impact speed (bar),
+    its posterior median (dot) and the measured speed (cross); a bar from a posterior that did
+    not converge is hatched."""
+    fig = Figure(figsize=(8.5, 0.32 * max(len(rows), 4) + 1.6), dpi=110, layout="constrained")
+    ax = fig.add_subplot()
+    for k, r in enumerate(rows):
+        color = "#1f77b4" if r.covered else "#d62728"
+        if r.q05 is not None and r.q95 is not None:
+            ax.barh(k, r.q95 - r.q05, left=r.q05, height=0.55, color=color, alpha=0.35,
+                    hatch=None if r.converged else "///", edgecolor=color)
+        if r.median is not None:
+            ax.plot(r.median, k, "o", color=color, ms=4)
+        ax.plot(r.measured_speed, k, "x", color="k", ms=6)
+    ax.set_yticks(range(len(rows)))
+    ax.set_yticklabels([f"{r.scene} {r.vehicle} ({r.role})" for r in rows], fontsize=7)
+    ax.invert_yaxis()
+    ax.set_xlabel("impact speed [m/s]")
+    ax.grid(True, axis="x", lw=0.3, color="0.85")
+    a = summary["all"]
+    ax.set_title(f"90 % credible intervals (bars; red: missing the measured speed x; hatched: not converged), "
+                 f"evidence '{summary['evidence']}'\n{a['covered']} of {a['n']} cover it", fontsize=8.5)
     return fig

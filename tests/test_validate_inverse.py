@@ -1,0 +1,46 @@
+"""``recon validate --inverse``: the inverse problem of a staged test (its speeds the unknowns,
+one prior, delta-V left out, a stopped car kept stopped), its files and columns."""
+
+from __future__ import annotations
+
+import csv
+import json
+from pathlib import Path
+
+from recon.analysis.inverse import EVIDENCE_SETS, INVERSE_COLUMNS, INVERSE_PRIOR, inverse_problem
+from recon.cli import main
+
+RICSAC = Path(__file__).resolve().parents[1] / "scenes" / "ricsac"
+
+
+def test_the_inverse_problem_is_the_speeds_from_the_evidence_without_delta_v():
+    problem, measured, roles = inverse_problem(RICSAC / "ricsac01.toml")
+    assert [u.name for u in problem.unknowns] == ["vehicles.v2.speed", "vehicles.v1.speed"]
+    assert all(u.prior == "uniform" and u.parameters == INVERSE_PRIOR for u in problem.unknowns)
+    kinds = {e.kind for e in problem.evidence}
+    assert "delta_v" not in kinds and {"post_velocity", "crush_profile", "pdof_deg"} <= kinds
+    assert measured == {"v1": 8.8, "v2": 8.8} and roles == {"v1": "striking", "v2": "struck"}
+    damage, _, _ = inverse_problem(RICSAC / "ricsac01.toml", "damage")
+    assert {e.kind for e in damage.evidence} == set(EVIDENCE_SETS["damage"])
+    # a car the test had stopped stays stopped: one unknown in a front-to-rear test
+    rear, measured, _ = inverse_problem(RICSAC / "ricsac03.toml")
+    assert measured["v2"] == 0.0 and [u.name for u in rear.unknowns] == ["vehicles.v1.speed"]
+
+
+def test_validate_inverse_writes_the_files_and_columns_of_the_issue(tmp_path, capsys):
+    out = tmp_path / "inv"
+    assert main(["validate", "--inverse", str(RICSAC / "ricsac03.toml"), "--out", str(out), "--walkers", "2",
+                 "--steps", "3", "--workers", "1"]) == 0
+    assert "NOT converged" in capsys.readouterr().out
+    with (out / "inverse.csv").open() as fh:
+        reader = csv.reader(fh)
+        assert tuple(next(reader)) == INVERSE_COLUMNS
+        rows = list(reader)
+    assert [r[:4] for r in rows] == [["ricsac03", "v1", "striking", "9.4"]]
+    summary = json.loads((out / "inverse_summary.json").read_text())
+    assert summary["evidence"] == "all" and summary["all"]["n"] == 1
+    assert {"mean_abs_relative_error_pct", "coverage_pct", "mean_width_pct"} <= set(summary["all"])
+    assert set(summary["roles"]) == {"striking"}
+    md = (out / "validation.md").read_text()
+    assert "did NOT converge" in md and "Neades 2011" in md
+    assert (out / "inverse.png").is_file()
