@@ -402,6 +402,11 @@ MUTANTS: tuple[Mutant, ...] = (
     _m("M188", RESIDUALS, "combined_rest scored at the plain mean of the CGs, not the mass-weighted common CG",
        ("        total, sx, sy = total + mass, sx + mass * x, sy + mass * y\n",
         "        total, sx, sy = total + 1.0, sx + x, sy + y\n")),
+    # --- the impact's end (recon/simulation/impact/incremental.py) -------------------------------------------
+    _m("M112", INC, "Eq. 10 one step late: the second step without new crushed area ends the impact, not the first",
+       ("            return ImpactStep(contact=False, finished=True, impulse=np.zeros(2))\n",
+        "            state.idle = getattr(state, 'idle', 0) + 1\n"
+        "            return ImpactStep(contact=False, finished=state.idle > 1, impulse=np.zeros(2))\n")),
 )
 
 
