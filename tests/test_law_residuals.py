@@ -21,7 +21,8 @@ def _result(rest_a=(3.0, 4.0), heading_a=350.0, rest_b=(10.0, 0.0), trajectory_b
     """A result dictionary with what the residuals read: final states, trajectories, first impact."""
     tr_b = trajectory_b or [[0.0, 0.0, 0.0, 0.0, 0, 0, 0], [1.0, 10.0, 0.0, 0.0, 0, 0, 0]]
     impacts = [{"pair": ["a", "b"], "impact_point_path": [[0.0, 1.0, 2.0], [0.01, 1.1, 2.0]],
-                "delta_v": {"a": 5.0, "b": 7.0}, "crushed_area": {"a": 0.3, "b": 0.2}}] if impact else []
+                "delta_v": {"a": 5.0, "b": 7.0}, "crushed_area": {"a": 0.3, "b": 0.2},
+                "pre": {"a": {"vx": 10.0, "vy": 0.0}, "b": {"vx": -10.0, "vy": 0.0}}}] if impact else []
     return {"vehicles": {"a": {"final": {"x": rest_a[0], "y": rest_a[1], "heading_deg": heading_a},
                                "trajectory": [[0.0, 0.0, 0.0, 0.0, 0, 0, 0]]},
                          "b": {"final": {"x": rest_b[0], "y": rest_b[1], "heading_deg": 0.0},

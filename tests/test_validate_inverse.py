@@ -29,7 +29,7 @@ def test_the_inverse_problem_is_the_speeds_from_the_evidence_without_delta_v():
 
 def test_validate_inverse_writes_the_files_and_columns_of_the_issue(tmp_path, capsys):
     out = tmp_path / "inv"
-    assert main(["validate", "--inverse", str(RICSAC / "ricsac03.toml"), "--out", str(out), "--walkers", "2",
+    assert main(["validate", "--inverse", str(RICSAC / "ricsac03.toml"), "--out", str(out), "--walkers", "4",
                  "--steps", "3", "--workers", "1"]) == 0
     assert "NOT converged" in capsys.readouterr().out
     with (out / "inverse.csv").open() as fh:

@@ -470,9 +470,11 @@ def sample_posterior(problem, *, walkers: int | None = None, steps: int = 2000, 
                          "(every one is fixed: lo = hi)")
     ndim = len(names)
     n_walkers = walkers or default_walkers(ndim)
-    if n_walkers < 2 * ndim:
-        raise ReconError(f"--walkers: the ensemble needs at least twice as many walkers as unknowns ({2 * ndim}), "
-                         f"got {n_walkers}")
+    least = max(2 * ndim, 4 if moves == "de" else 2)
+    if n_walkers < least:
+        raise ReconError(f"--walkers: the ensemble needs at least twice as many walkers as unknowns"
+                         f"{' and, with the de moves, two in each half (4)' if moves == 'de' else ''}: "
+                         f"at least {least}, got {n_walkers}")
     vehicles = sorted(str(v["id"]) for v in problem.data.get("vehicles", []))
     batch = _Batch(problem, names, fixed, vehicles, workers=workers, executor=executor, scheduler=scheduler,
                    tolerance_sigmas=tolerance_sigmas, sigma_scale=sigma_scale)
