@@ -35,7 +35,8 @@ from recon.analysis.reconstruct import Problem
 from recon.errors import SceneError
 
 __all__ = ["INVERSE_COLUMNS", "INVERSE_PRIOR", "EVIDENCE_SETS", "GOALS", "ImpactOnlyProblem", "inverse_problem",
-           "InverseRow", "inverse_scene", "inverse_summary", "inverse_csv", "inverse_markdown"]
+           "InverseRow", "inverse_scene", "inverse_summary", "inverse_csv", "inverse_markdown", "grid_posterior",
+           "grid_scene"]
 
 INVERSE_COLUMNS = ("scene", "vehicle", "role", "measured_speed", "median", "q05", "q95", "relative_error_pct",
                    "covered", "width_pct", "converged")
@@ -253,3 +254,68 @@ def inverse_markdown(summary: dict) -> str:
         lines.append(f"| {model} | {figure} | {source} |")
     lines.append("")
     return "\n".join(lines)
+
+
+def grid_posterior(problem: Problem, *, coarse: int = 60, fine: float = 0.05, within: float = 20.0,
+                   workers: int | None = None) -> dict:
+    """The posterior of a problem with ONE unknown by quadrature on a grid, no sampler: the
+    log-posterior (:func:`recon.analysis.posterior.log_prior` plus the same
+    :func:`~recon.analysis.posterior.point_of` log-likelihood the sampler uses) on ``coarse``
+    evenly spaced points of the prior's bounds, then every ``fine`` (m/s) across the span where
+    it is within ``within`` of the coarse maximum (one coarse step either side; outside it the
+    density is below exp(-within) of the peak's, as long as the coarse grid saw the peak). The
+    density is integrated by the trapezoidal rule; the quantiles are read off its cumulative by
+    linear interpolation.
+
+    ``{"median", "q05", "q95", "evaluations", "failed", "grid": [[x, log_posterior], ...]}``.
+    A cheap, exact-in-the-limit check of the sampler on one-speed tests (front-to-rear: the
+    struck car stood) and the CI guard of the recorded scores (:func:`grid_scene`)."""
+    from recon.analysis.executors import Failed, run_all
+    from recon.analysis.posterior import _point_task, log_prior
+
+    if len(problem.unknowns) != 1:
+        raise SceneError(problem.path, "unknowns", f"the grid posterior is for one unknown, got {len(problem.unknowns)}")
+    u = problem.unknowns[0]
+    lo, hi = u.bounds
+    vehicles = sorted(str(v["id"]) for v in problem.data.get("vehicles", []))
+
+    def log_post(xs: np.ndarray) -> np.ndarray:
+        from recon.analysis.posterior import TOLERANCE_SIGMAS
+
+        tasks = [(problem, {u.name: float(x)}, vehicles, TOLERANCE_SIGMAS, 1.0) for x in xs]
+        points = run_all(_point_task, tasks, workers=workers, progress=False, label="grid")
+        return np.array([-math.inf if isinstance(p, Failed) else log_prior([u], [x]) + p.log_likelihood
+                         for x, p in zip(xs, points)])
+
+    xs = np.linspace(lo, hi, coarse)
+    lp = log_post(xs)
+    if not np.isfinite(lp).any():
+        raise SceneError(problem.path, u.name, "no point of the grid gives the evidence (every run failed)")
+    step = xs[1] - xs[0]
+    near = xs[lp >= np.nanmax(lp[np.isfinite(lp)]) - within]
+    a, b = max(lo, near.min() - step), min(hi, near.max() + step)
+    extra = np.arange(a, b + 0.5 * fine, fine)
+    extra = extra[np.min(np.abs(extra[:, None] - xs[None, :]), axis=1) > 1e-9]
+    x_all = np.concatenate([xs, extra])
+    lp_all = np.concatenate([lp, log_post(extra)])
+    order = np.argsort(x_all)
+    x_all, lp_all = x_all[order], lp_all[order]
+    density = np.exp(lp_all - np.max(lp_all[np.isfinite(lp_all)]))
+    density[~np.isfinite(density)] = 0.0
+    cdf = np.concatenate([[0.0], np.cumsum(0.5 * (density[1:] + density[:-1]) * np.diff(x_all))])
+    cdf /= cdf[-1]
+    q05, median, q95 = (float(np.interp(q, cdf, x_all)) for q in (0.05, 0.5, 0.95))
+    return {"median": median, "q05": q05, "q95": q95, "evaluations": int(len(x_all)),
+            "failed": int(np.sum(~np.isfinite(lp_all))),
+            "grid": [[float(x), float(v) if math.isfinite(v) else None] for x, v in zip(x_all, lp_all)]}
+
+
+def grid_scene(path: str | Path, evidence: str = "all", *, workers: int | None = None) -> InverseRow:
+    """The inverse.csv row of a one-speed staged test from :func:`grid_posterior` (``converged``:
+    true, a quadrature has no chain)."""
+    problem, measured, roles = inverse_problem(path, evidence)
+    if len(problem.unknowns) != 1:
+        raise SceneError(str(path), "vehicles", "the grid posterior needs a test with one moving vehicle")
+    vid = problem.unknowns[0].name.split(".")[1]
+    g = grid_posterior(problem, workers=workers)
+    return InverseRow(Path(path).stem, vid, roles[vid], measured[vid], g["median"], g["q05"], g["q95"], True)
