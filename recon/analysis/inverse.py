@@ -310,12 +310,12 @@ def grid_posterior(problem: Problem, *, coarse: int = 60, fine: float = 0.05, wi
             "grid": [[float(x), float(v) if math.isfinite(v) else None] for x, v in zip(x_all, lp_all)]}
 
 
-def grid_scene(path: str | Path, evidence: str = "all", *, workers: int | None = None) -> InverseRow:
-    """The inverse.csv row of a one-speed staged test from :func:`grid_posterior` (``converged``:
-    true, a quadrature has no chain)."""
+def grid_scene(path: str | Path, evidence: str = "all", *, workers: int | None = None, **grid: float) -> InverseRow:
+    """The inverse.csv row of a one-speed staged test from :func:`grid_posterior` (``grid``: its
+    ``coarse``, ``fine``, ``within``; ``converged``: true, a quadrature has no chain)."""
     problem, measured, roles = inverse_problem(path, evidence)
     if len(problem.unknowns) != 1:
         raise SceneError(str(path), "vehicles", "the grid posterior needs a test with one moving vehicle")
     vid = problem.unknowns[0].name.split(".")[1]
-    g = grid_posterior(problem, workers=workers)
+    g = grid_posterior(problem, workers=workers, **grid)  # type: ignore[arg-type]
     return InverseRow(Path(path).stem, vid, roles[vid], measured[vid], g["median"], g["q05"], g["q95"], True)

@@ -20,7 +20,7 @@ __all__ = ["add_parser", "run"]
 def add_parser(sub: argparse._SubParsersAction) -> None:
     """Register ``recon report``."""
     p = sub.add_parser("report", help="one self-contained HTML page (or a PDF) of a run, fit or Monte Carlo folder")
-    p.add_argument("folder", metavar="DIR", help="the folder recon run, recon fit or recon montecarlo wrote")
+    p.add_argument("folder", metavar="DIR", help="the folder recon run, recon fit, recon montecarlo or recon posterior wrote")
     p.add_argument("--out", metavar="FILE", help="the report file (default DIR/report.html, or .pdf)")
     p.add_argument("--units", choices=tuple(OUTPUT_UNITS), default="si",
                    help="speed unit of the report: si (m/s, the default), kmh or mph; the rest is SI")

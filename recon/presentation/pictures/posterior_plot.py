@@ -103,7 +103,9 @@ def trace_figure(names: list[str], chain: np.ndarray, burn: int, *, units: str =
     fig.suptitle(f"the walkers' paths ({chain.shape[1]} walkers, {int(steps[-1]) + 1 if len(steps) else 0} steps): "
                  f"{verdict}", fontsize=9)
     if reason:
-        fig.text(0.5, 0.0, reason, ha="center", va="bottom", fontsize=6.5, wrap=True)
+        import textwrap
+
+        fig.supxlabel("\n".join(textwrap.wrap(reason, 170)), fontsize=6.5)  # below the axes' own label (constrained layout)
     return fig
 
 

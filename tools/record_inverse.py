@@ -1,0 +1,164 @@
+"""The goals of issue 23 (recon validate --inverse) measured on scenes/ricsac, and their record.
+
+    python tools/record_inverse.py DIR...            # the goals table of these runs' folders
+    python tools/record_inverse.py DIR... --record   # also rewrite scenes/ricsac/inverse_expected.json
+
+Each DIR is the ``--out`` folder of one ``recon validate --inverse`` run (one or more tests, one
+evidence set; the settings are the run's own and are recorded as given with ``--settings``). The
+posteriors are too costly to run in CI (minutes per test on a 2-core machine), so the record
+holds two things:
+
+* ``measured``: the scores of the folders given, per evidence set (``all``, ``damage``): the
+  rows of inverse.csv, inverse_summary.json's groups, the seconds each test took: what the
+  report quotes, never recomputed by a test;
+* ``guard``: the scores of the grid posterior (:func:`recon.analysis.inverse.grid_posterior`,
+  an exact quadrature of the same posterior, no sampler) of the one-speed tests ``GUARD_TESTS``
+  with the evidence ``all``, computed here; ``tests/test_inverse_scores.py`` computes them again
+  and fails when any is worse than recorded by more than its slack.
+
+The record is updated on purpose only, never by the tests.
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import json
+import sys
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))
+
+SUITE = ROOT / "scenes" / "ricsac"
+RECORD = SUITE / "inverse_expected.json"
+#: the front-to-rear tests (the struck car stood: one speed): the guard's grid posteriors
+GUARD_TESTS = ("ricsac03", "ricsac04")
+#: {metric: (worse, slack)} of the guard (inverse_summary.json's ``all`` group)
+GUARD_METRICS = {"mean_abs_relative_error_pct": ("higher", 1.0), "covered": ("lower", 0),
+                 "mean_width_pct": ("higher", 3.0)}
+#: the guard's grid (cheaper than grid_posterior's defaults: the CI budget is a minute)
+GUARD_GRID = {"coarse": 30, "fine": 0.1}
+
+
+def read_folder(folder: Path) -> tuple[str, list, dict]:
+    """(evidence set, rows, inverse_summary.json) of one recon validate --inverse folder."""
+    from recon.analysis.inverse import InverseRow
+
+    summary = json.loads((folder / "inverse_summary.json").read_text(encoding="utf-8"))
+    rows = []
+    with (folder / "inverse.csv").open(encoding="utf-8") as fh:
+        for r in csv.DictReader(fh):
+            def num(key: str) -> float | None:
+                return float(r[key]) if r[key] else None
+
+            rows.append(InverseRow(r["scene"], r["vehicle"], r["role"], float(r["measured_speed"]), num("median"),
+                                   num("q05"), num("q95"), r["converged"] == "true"))
+    return summary["evidence"], rows, summary
+
+
+def measured(folders: list[Path]) -> dict:
+    """Per evidence set: the rows, the summary over all of them, the seconds per test."""
+    from recon.analysis.inverse import inverse_summary
+
+    by_set: dict = {}
+    for folder in folders:
+        evidence, rows, summary = read_folder(folder)
+        entry = by_set.setdefault(evidence, {"rows": [], "scenes": {}})
+        entry["rows"] += rows
+        entry["scenes"].update(summary.get("scenes", {}))
+    out = {}
+    for evidence, entry in sorted(by_set.items()):
+        s = inverse_summary(entry["rows"], evidence, entry["scenes"])
+        seconds = [v["seconds"] for v in entry["scenes"].values() if v.get("seconds") is not None]
+        s["seconds_per_test"] = {"mean": sum(seconds) / len(seconds), "max": max(seconds)} if seconds else None
+        s["tests"] = sorted(entry["scenes"])
+        s["rows"] = [dict(zip(("scene", "vehicle", "role", "measured_speed", "median", "q05", "q95",
+                               "relative_error_pct", "covered", "width_pct", "converged"), r.cells()))
+                     for r in entry["rows"]]
+        out[evidence] = s
+    return out
+
+
+def guard_scores(workers: int | None = None) -> tuple[dict, list, float]:
+    """The guard's summary (the grid posteriors of GUARD_TESTS, evidence all), its rows, seconds."""
+    from recon.analysis.inverse import grid_scene, inverse_summary
+
+    start = time.perf_counter()
+    rows = [grid_scene(SUITE / f"{name}.toml", "all", workers=workers, **GUARD_GRID) for name in GUARD_TESTS]
+    return inverse_summary(rows, "all"), rows, time.perf_counter() - start
+
+
+def regressions(summary: dict, rows: list, record: dict) -> list[str]:
+    """Every guard score of ``summary`` (and per-test error of ``rows``) worse than ``record`` by
+    more than its slack."""
+    failures = []
+    for name, spec in record["metrics"].items():
+        now, then, slack = summary["all"][name], spec["value"], spec["slack"]
+        worse = now > then + slack if spec["worse"] == "higher" else now < then - slack
+        if worse:
+            failures.append(f"{name}: {now:.4g} now, {then:.4g} recorded ({spec['worse']} is worse, slack {slack})")
+    for r in rows:
+        then = record["abs_relative_error_pct"][r.scene]
+        if abs(r.relative_error_pct) > then + record["per_test_slack_pct"]:
+            failures.append(f"{r.scene}: impact-speed error {abs(r.relative_error_pct):.2f} % now, {then:.2f} % recorded")
+    return failures
+
+
+def goals_table(m: dict) -> str:
+    def f(x: float | None, spec: str = ".1f") -> str:
+        return "-" if x is None else format(x, spec)
+
+    lines = ["| evidence | tests | vehicles | error of the median, mean abs | 90 % covers | mean width | converged "
+             "| seconds per test (mean, max) | goals |", "|---|---|---|---|---|---|---|---|---|"]
+    for evidence, s in m.items():
+        a = s["all"]
+        goals = ", ".join(f"{k} {'met' if g['met'] else 'NOT met'}" for k, g in s["goals"].items())
+        sec = s["seconds_per_test"]
+        lines.append(f"| {evidence} | {len(s['tests'])} | {a['n']} | {f(a['mean_abs_relative_error_pct'])} % | "
+                     f"{a['covered']} of {a['n']} ({f(a['coverage_pct'], '.0f')} %) | {f(a['mean_width_pct'])} % | "
+                     f"{a['converged']} of {a['n']} | {f(sec and sec['mean'], '.0f')}, {f(sec and sec['max'], '.0f')} "
+                     f"| {goals} |")
+    return "\n".join(lines)
+
+
+def main(argv: list[str] | None = None) -> int:
+    p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    p.add_argument("folders", nargs="+", type=Path, metavar="DIR")
+    p.add_argument("--record", action="store_true", help=f"rewrite {RECORD.relative_to(ROOT)}")
+    p.add_argument("--settings", default="", help="the runs' settings as run, e.g. '--walkers 8 --steps 400 --seed 0'")
+    p.add_argument("--workers", type=int, default=None, help="the guard's workers")
+    args = p.parse_args(argv)
+    m = measured(args.folders)
+    print(goals_table(m))
+    if args.record:
+        import tomllib
+
+        summary, rows, seconds = guard_scores(args.workers)
+        print(f"guard: {', '.join(f'{r.scene} {r.median:.3f} [{r.q05:.3f}, {r.q95:.3f}] m/s against {r.measured_speed}' for r in rows)}"
+              f" ({seconds:.0f} s)")
+        impact = tomllib.loads(next(SUITE.glob("ricsac*.toml")).read_text(encoding="utf-8"))["impact"]
+        record = {
+            "note": "recon validate --inverse on scenes/ricsac with the files as written; made by "
+                    "tools/record_inverse.py --record, on purpose only (tests/test_inverse_scores.py fails when "
+                    "the guard's scores get worse than this)",
+            "impact": impact,
+            "settings": args.settings,
+            "measured": m,
+            "guard": {"tests": list(GUARD_TESTS), "evidence": "all", "grid": GUARD_GRID,
+                      "metrics": {k: {"value": round(float(summary["all"][k]), 6), "worse": w, "slack": s}
+                                  for k, (w, s) in GUARD_METRICS.items()},
+                      "abs_relative_error_pct": {r.scene: round(abs(r.relative_error_pct), 4) for r in rows},
+                      "per_test_slack_pct": 1.5,
+                      "rows": [dict(zip(("scene", "vehicle", "median", "q05", "q95"),
+                                        (r.scene, r.vehicle, round(r.median, 4), round(r.q05, 4), round(r.q95, 4))))
+                               for r in rows]},
+        }
+        RECORD.write_text(json.dumps(record, indent=1) + "\n", encoding="utf-8")
+        print(f"wrote {RECORD}")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
