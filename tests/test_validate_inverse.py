@@ -7,6 +7,8 @@ import csv
 import json
 from pathlib import Path
 
+import pytest
+
 from recon.analysis.inverse import EVIDENCE_SETS, INVERSE_COLUMNS, INVERSE_PRIOR, inverse_problem
 from recon.cli import main
 
@@ -44,3 +46,19 @@ def test_validate_inverse_writes_the_files_and_columns_of_the_issue(tmp_path, ca
     md = (out / "validation.md").read_text()
     assert "did NOT converge" in md and "Neades 2011" in md
     assert (out / "inverse.png").is_file()
+
+
+def test_a_row_is_scored_against_the_measured_speed():
+    from recon.analysis.inverse import InverseRow, inverse_summary
+
+    inside = InverseRow("t", "v1", "striking", 10.0, 11.0, 9.0, 12.0, True)
+    assert inside.relative_error_pct == pytest.approx(10.0) and inside.covered and inside.width_pct == pytest.approx(30.0)
+    below = InverseRow("t", "v2", "struck", 10.0, 7.0, 6.0, 9.5, False)  # the interval ends below the speed
+    above = InverseRow("u", "v1", "striking", 10.0, 12.0, 10.5, 13.0, True)  # ... or starts above it
+    assert not below.covered and not above.covered and below.relative_error_pct == pytest.approx(-30.0)
+    s = inverse_summary([inside, below, above], "all")
+    assert s["all"]["mean_abs_relative_error_pct"] == pytest.approx((10 + 30 + 20) / 3)
+    assert s["all"]["covered"] == 1 and s["all"]["coverage_pct"] == pytest.approx(100 / 3)
+    assert s["all"]["mean_width_pct"] == pytest.approx((30 + 35 + 25) / 3) and s["all"]["converged"] == 2
+    assert s["roles"]["striking"]["n"] == 2 and s["roles"]["struck"]["covered"] == 0
+    assert s["goals"]["coverage_pct"]["met"] is False and s["goals"]["mean_width_pct"]["met"] is True

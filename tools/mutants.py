@@ -74,6 +74,9 @@ LAW_TESTS = (
     "tests/test_combined_rest.py",
     "tests/test_law_engaged.py",
     "tests/test_engaged_scene.py",
+    "tests/test_validate_inverse.py",
+    "tests/test_inverse_grid.py",
+    "tests/test_posterior.py",
 )
 
 #: what the copy of the tree leaves out
@@ -104,6 +107,7 @@ TIRES = "recon/simulation/tires/models.py"
 FIT, RESIDUALS = "recon/analysis/reconstruct.py", "recon/analysis/residuals.py"
 REPORT = "recon/result/impact_report.py"
 WELD, WELDS = "recon/simulation/weld.py", "recon/simulation/engine/welds.py"
+POSTERIOR, INVERSE = "recon/analysis/posterior.py", "recon/analysis/inverse.py"
 
 MUTANTS: tuple[Mutant, ...] = (
     # --- the crush model's pure functions (recon/simulation/impact/crush.py) ---------------------
@@ -402,6 +406,25 @@ MUTANTS: tuple[Mutant, ...] = (
     _m("M188", RESIDUALS, "combined_rest scored at the plain mean of the CGs, not the mass-weighted common CG",
        ("        total, sx, sy = total + mass, sx + mass * x, sy + mass * y\n",
         "        total, sx, sy = total + 1.0, sx + x, sy + y\n")),
+    # --- the posterior (recon/analysis/posterior.py) and its scores on staged tests (inverse.py) --------------
+    _m("M190", POSTERIOR, "a tolerance read as one standard deviation, not two (the likelihood twice as tight)",
+       ("TOLERANCE_SIGMAS = SIGMA_MET\n", "TOLERANCE_SIGMAS = 1.0\n")),
+    _m("M191", POSTERIOR, "the Gaussian log-likelihood without its 1/2 (every posterior too narrow by sqrt 2)",
+       ("    return -0.5 * total\n", "    return -total\n")),
+    _m("M192", POSTERIOR, "a normal prior's log density with the wrong sign (the prior pushes away from its mean)",
+       ("            total += -0.5 * ((value - p[0]) / p[1]) ** 2 if p[1] > 0 else 0.0\n",
+        "            total += 0.5 * ((value - p[0]) / p[1]) ** 2 if p[1] > 0 else 0.0\n")),
+    _m("M193", POSTERIOR, "a residual that cannot be had (no impact) scored as a perfect fit, not likelihood zero",
+       ("        if value is None or not math.isfinite(float(value)):\n            return f",
+        "        if value is None:\n            return f")),
+    _m("M194", INVERSE, "the grid posterior's quantiles off a cumulative that is not normalised to 1",
+       ("    cdf /= cdf[-1]\n", "")),
+    _m("M195", INVERSE, "a credible interval counted as covering the speed when only its lower end is below it",
+       ("        return self.q05 is not None and self.q95 is not None and self.q05 <= self.measured_speed <= self.q95\n",
+        "        return self.q05 is not None and self.q95 is not None and self.q05 <= self.measured_speed\n")),
+    _m("M196", INVERSE, "the impact-speed error relative to the posterior median, not to the measured speed",
+       ("        return 100.0 * (self.median - self.measured_speed) / self.measured_speed\n",
+        "        return 100.0 * (self.median - self.measured_speed) / self.median\n")),
     # --- the impact's end (recon/simulation/impact/incremental.py) -------------------------------------------
     _m("M112", INC, "Eq. 10 one step late: the second step without new crushed area ends the impact, not the first",
        ("            return ImpactStep(contact=False, finished=True, impulse=np.zeros(2))\n",

@@ -2,6 +2,7 @@
 
     python tools/record_inverse.py DIR...            # the goals table of these runs' folders
     python tools/record_inverse.py DIR... --record   # also rewrite scenes/ricsac/inverse_expected.json
+    python tools/record_inverse.py --grid ricsac03 ricsac04 ricsac05 --grid-out DIR   # one-speed tests by grid
 
 Each DIR is the ``--out`` folder of one ``recon validate --inverse`` run (one or more tests, one
 evidence set; the settings are the run's own and are recorded as given with ``--settings``). The
@@ -11,6 +12,9 @@ holds two things:
 * ``measured``: the scores of the folders given, per evidence set (``all``, ``damage``): the
   rows of inverse.csv, inverse_summary.json's groups, the seconds each test took: what the
   report quotes, never recomputed by a test;
+* ``grid``: the same scores of one-speed tests computed by the grid posterior (``--grid``:
+  written to ``--grid-out``/EVIDENCE in the folders' format, then given as DIRs like the
+  others), a check of the sampler where both ran and a cheap measurement where it did not;
 * ``guard``: the scores of the grid posterior (:func:`recon.analysis.inverse.grid_posterior`,
   an exact quadrature of the same posterior, no sampler) of the one-speed tests ``GUARD_TESTS``
   with the evidence ``all``, computed here; ``tests/test_inverse_scores.py`` computes them again
@@ -58,26 +62,50 @@ def read_folder(folder: Path) -> tuple[str, list, dict]:
     return summary["evidence"], rows, summary
 
 
+def write_grid_folder(names: list[str], evidence: str, out: Path, workers: int | None = None) -> None:
+    """The grid posteriors of these one-speed tests as a recon validate --inverse folder
+    (inverse.csv, inverse_summary.json with ``"method": "grid"``)."""
+    from recon.analysis.inverse import grid_scene, inverse_csv, inverse_summary
+
+    rows, scenes = [], {}
+    for name in names:
+        start = time.perf_counter()
+        rows.append(grid_scene(SUITE / f"{name}.toml", evidence, workers=workers))
+        scenes[name] = {"seconds": time.perf_counter() - start, "converged": True,
+                        "converged_reason": "grid quadrature (no chain)"}
+        r = rows[-1]
+        print(f"grid {evidence} {name}: {r.vehicle} median {r.median:.3f} [{r.q05:.3f}, {r.q95:.3f}] m/s against "
+              f"{r.measured_speed} ({scenes[name]['seconds']:.0f} s)", flush=True)
+    out.mkdir(parents=True, exist_ok=True)
+    (out / "inverse.csv").write_text(inverse_csv(rows), encoding="utf-8")
+    summary = {**inverse_summary(rows, evidence, scenes), "method": "grid"}
+    (out / "inverse_summary.json").write_text(json.dumps(summary, indent=1) + "\n", encoding="utf-8")
+
+
 def measured(folders: list[Path]) -> dict:
-    """Per evidence set: the rows, the summary over all of them, the seconds per test."""
+    """Per evidence set (``EVIDENCE`` for the sampler's folders, ``EVIDENCE/grid`` for the grid's):
+    the rows, the summary over all of them, the seconds per test."""
     from recon.analysis.inverse import inverse_summary
 
     by_set: dict = {}
     for folder in folders:
         evidence, rows, summary = read_folder(folder)
-        entry = by_set.setdefault(evidence, {"rows": [], "scenes": {}})
+        key = f"{evidence}/grid" if summary.get("method") == "grid" else evidence
+        entry = by_set.setdefault(key, {"rows": [], "scenes": {}})
         entry["rows"] += rows
         entry["scenes"].update(summary.get("scenes", {}))
     out = {}
-    for evidence, entry in sorted(by_set.items()):
+    for key, entry in sorted(by_set.items()):
+        evidence = key.split("/")[0]
         s = inverse_summary(entry["rows"], evidence, entry["scenes"])
+        s["method"] = "grid" if key.endswith("/grid") else "sampler"
         seconds = [v["seconds"] for v in entry["scenes"].values() if v.get("seconds") is not None]
         s["seconds_per_test"] = {"mean": sum(seconds) / len(seconds), "max": max(seconds)} if seconds else None
         s["tests"] = sorted(entry["scenes"])
         s["rows"] = [dict(zip(("scene", "vehicle", "role", "measured_speed", "median", "q05", "q95",
                                "relative_error_pct", "covered", "width_pct", "converged"), r.cells()))
                      for r in entry["rows"]]
-        out[evidence] = s
+        out[key] = s
     return out
 
 
@@ -125,11 +153,21 @@ def goals_table(m: dict) -> str:
 
 def main(argv: list[str] | None = None) -> int:
     p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    p.add_argument("folders", nargs="+", type=Path, metavar="DIR")
+    p.add_argument("folders", nargs="*", type=Path, metavar="DIR")
+    p.add_argument("--grid", nargs="+", default=[], metavar="TEST", help="one-speed tests to run by grid posterior")
+    p.add_argument("--grid-evidence", nargs="+", default=["all", "damage"], help="the evidence sets of --grid")
+    p.add_argument("--grid-out", type=Path, help="--grid's folder: one subfolder per evidence set")
     p.add_argument("--record", action="store_true", help=f"rewrite {RECORD.relative_to(ROOT)}")
     p.add_argument("--settings", default="", help="the runs' settings as run, e.g. '--walkers 8 --steps 400 --seed 0'")
     p.add_argument("--workers", type=int, default=None, help="the guard's workers")
     args = p.parse_args(argv)
+    if args.grid:
+        if args.grid_out is None:
+            p.error("--grid needs --grid-out")
+        for evidence in args.grid_evidence:
+            write_grid_folder(args.grid, evidence, args.grid_out / evidence, args.workers)
+        if not args.folders:
+            return 0
     m = measured(args.folders)
     print(goals_table(m))
     if args.record:

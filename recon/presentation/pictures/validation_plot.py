@@ -105,10 +105,12 @@ def inverse_figure(rows: list, summary: dict) -> Figure:
         ax.plot(r.measured_speed, k, "x", color="k", ms=6)
     ax.set_yticks(range(len(rows)))
     ax.set_yticklabels([f"{r.scene} {r.vehicle} ({r.role})" for r in rows], fontsize=7)
-    ax.invert_yaxis()
+    ax.set_ylim(max(len(rows), 4) - 0.5, -0.5)  # a bar keeps its height however few the rows (top to bottom)
+    ax.set_xlim(left=0.0)  # from standing: a width reads against the speed
     ax.set_xlabel("impact speed [m/s]")
     ax.grid(True, axis="x", lw=0.3, color="0.85")
     a = summary["all"]
-    ax.set_title(f"90 % credible intervals (bars; red: missing the measured speed x; hatched: not converged), "
-                 f"evidence '{summary['evidence']}'\n{a['covered']} of {a['n']} cover it", fontsize=8.5)
+    ax.set_title("90 % credible interval of the impact speed (bar), the posterior median (dot), the measured "
+                 f"speed (x)\nred: the interval misses it; hatched: not converged; evidence '{summary['evidence']}': "
+                 f"{a['covered']} of {a['n']} intervals cover it", fontsize=8.5)
     return fig
