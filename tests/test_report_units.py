@@ -269,7 +269,7 @@ def test_the_montecarlo_study_that_kept_few_samples_points_to_the_fit(pages, fol
     assert summary["consistent"]["note"] == (f"only {kept} of {summary['finished']} samples "
                                              f"{'is' if kept == 1 else 'are'} consistent with every piece of evidence")
     text = "".join(_parse(pages["montecarlo", "kmh"]).text)
-    assert few_samples_advice() in text and "recon fit" in few_samples_advice()
+    assert few_samples_advice() in text and "recon fit" in few_samples_advice() and "recon posterior" in few_samples_advice()
     assert text.count(few_samples_advice()) == 1
 
 
