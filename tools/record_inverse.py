@@ -62,6 +62,12 @@ def read_folder(folder: Path) -> tuple[str, list, dict]:
     return summary["evidence"], rows, summary
 
 
+def _cpu() -> float:
+    from recon.analysis.inverse import _cpu_seconds
+
+    return _cpu_seconds()
+
+
 def write_grid_folder(names: list[str], evidence: str, out: Path, workers: int | None = None) -> None:
     """The grid posteriors of these one-speed tests as a recon validate --inverse folder
     (inverse.csv, inverse_summary.json with ``"method": "grid"``)."""
@@ -69,9 +75,9 @@ def write_grid_folder(names: list[str], evidence: str, out: Path, workers: int |
 
     rows, scenes = [], {}
     for name in names:
-        start = time.perf_counter()
+        start, cpu = time.perf_counter(), _cpu()
         rows.append(grid_scene(SUITE / f"{name}.toml", evidence, workers=workers))
-        scenes[name] = {"seconds": time.perf_counter() - start, "converged": True,
+        scenes[name] = {"seconds": time.perf_counter() - start, "cpu_seconds": _cpu() - cpu, "converged": True,
                         "converged_reason": "grid quadrature (no chain)"}
         r = rows[-1]
         print(f"grid {evidence} {name}: {r.vehicle} median {r.median:.3f} [{r.q05:.3f}, {r.q95:.3f}] m/s against "
@@ -101,6 +107,8 @@ def measured(folders: list[Path]) -> dict:
         s["method"] = "grid" if key.endswith("/grid") else "sampler"
         seconds = [v["seconds"] for v in entry["scenes"].values() if v.get("seconds") is not None]
         s["seconds_per_test"] = {"mean": sum(seconds) / len(seconds), "max": max(seconds)} if seconds else None
+        cpu = [v["cpu_seconds"] for v in entry["scenes"].values() if v.get("cpu_seconds") is not None]
+        s["cpu_seconds_per_test"] = {"mean": sum(cpu) / len(cpu), "max": max(cpu), "n": len(cpu)} if cpu else None
         s["tests"] = sorted(entry["scenes"])
         s["rows"] = [dict(zip(("scene", "vehicle", "role", "measured_speed", "median", "q05", "q95",
                                "relative_error_pct", "covered", "width_pct", "converged"), r.cells()))
@@ -139,15 +147,15 @@ def goals_table(m: dict) -> str:
         return "-" if x is None else format(x, spec)
 
     lines = ["| evidence | tests | vehicles | error of the median, mean abs | 90 % covers | mean width | converged "
-             "| seconds per test (mean, max) | goals |", "|---|---|---|---|---|---|---|---|---|"]
+             "| seconds per test (mean, max) | CPU seconds per test (mean) | goals |", "|---|---|---|---|---|---|---|---|---|---|"]
     for evidence, s in m.items():
         a = s["all"]
         goals = ", ".join(f"{k} {'met' if g['met'] else 'NOT met'}" for k, g in s["goals"].items())
-        sec = s["seconds_per_test"]
+        sec, cpu = s["seconds_per_test"], s.get("cpu_seconds_per_test")
         lines.append(f"| {evidence} | {len(s['tests'])} | {a['n']} | {f(a['mean_abs_relative_error_pct'])} % | "
                      f"{a['covered']} of {a['n']} ({f(a['coverage_pct'], '.0f')} %) | {f(a['mean_width_pct'])} % | "
                      f"{a['converged']} of {a['n']} | {f(sec and sec['mean'], '.0f')}, {f(sec and sec['max'], '.0f')} "
-                     f"| {goals} |")
+                     f"| {f(cpu and cpu['mean'], '.0f')} | {goals} |")
     return "\n".join(lines)
 
 

@@ -165,9 +165,9 @@ def inverse_scene(path: str | Path, evidence: str = "all", *, walkers: int | Non
     from recon.analysis.posterior import sample_posterior, summarize
 
     problem, measured, roles = inverse_problem(path, evidence)
-    start = time.perf_counter()
+    start, cpu = time.perf_counter(), _cpu_seconds()
     run = sample_posterior(problem, walkers=walkers, steps=steps, seed=seed, workers=workers, progress=progress)
-    summary = {**summarize(run), "seconds": time.perf_counter() - start}
+    summary = {**summarize(run), "seconds": time.perf_counter() - start, "cpu_seconds": _cpu_seconds() - cpu}
     name = Path(path).stem
     rows = []
     for vid in sorted(measured):
@@ -177,6 +177,15 @@ def inverse_scene(path: str | Path, evidence: str = "all", *, walkers: int | Non
         rows.append(InverseRow(name, vid, roles[vid], measured[vid], s["median"], s["q05"], s["q95"],
                                bool(summary["converged"])))
     return rows, summary
+
+
+def _cpu_seconds() -> float:
+    """CPU seconds of this process and of its finished children (the sampler's workers, reaped
+    when its pool closes): the cost of a posterior on a shared machine, beside its wall time."""
+    import resource
+
+    own, children = resource.getrusage(resource.RUSAGE_SELF), resource.getrusage(resource.RUSAGE_CHILDREN)
+    return own.ru_utime + own.ru_stime + children.ru_utime + children.ru_stime
 
 
 def _group(rows: list[InverseRow]) -> dict:
@@ -201,7 +210,7 @@ def inverse_summary(rows: list[InverseRow], evidence: str, scene_summaries: dict
                          "met": value is not None and (value <= goal if sense == "<=" else value >= goal)}
     out["goals"] = goals
     if scene_summaries:
-        out["scenes"] = {name: {"seconds": s.get("seconds"), "evaluations": s.get("evaluations"),
+        out["scenes"] = {name: {"seconds": s.get("seconds"), "cpu_seconds": s.get("cpu_seconds"), "evaluations": s.get("evaluations"),
                                 "steps": s.get("steps"), "walkers": s.get("walkers"), "converged": s.get("converged"),
                                 "converged_reason": s.get("converged_reason"), "failed": s.get("failed")}
                          for name, s in scene_summaries.items()}
