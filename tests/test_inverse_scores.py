@@ -32,10 +32,10 @@ def test_the_record_was_made_with_the_suites_setting_and_holds_what_the_issue_na
 
     impact = tomllib.loads((ROOT / "scenes" / "ricsac" / "ricsac01.toml").read_text(encoding="utf-8"))["impact"]
     assert RECORD["impact"] == impact
-    assert "all" in RECORD["measured"]  # the sampler's scores; "EVIDENCE/grid": the grid posterior's
+    assert "all" in RECORD["measured"]  # the sampler's; "EVIDENCE/grid": the grid posterior's; "/combined": both
     for key, m in RECORD["measured"].items():
         evidence = key.split("/")[0]
-        assert evidence in EVIDENCE_SETS and m["method"] == ("grid" if key.endswith("/grid") else "sampler")
+        assert evidence in EVIDENCE_SETS and m["method"] == (key.split("/")[1] if "/" in key else "sampler")
         assert {"mean_abs_relative_error_pct", "coverage_pct", "mean_width_pct"} <= set(m["all"])
         assert set(m["goals"]) == set(GOALS[evidence])
         assert all(set(r) == set(INVERSE_COLUMNS) for r in m["rows"])

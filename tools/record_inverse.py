@@ -15,6 +15,7 @@ holds two things:
 * ``grid``: the same scores of one-speed tests computed by the grid posterior (``--grid``:
   written to ``--grid-out``/EVIDENCE in the folders' format, then given as DIRs like the
   others), a check of the sampler where both ran and a cheap measurement where it did not;
+* ``EVIDENCE/combined``: every test once, the sampler's scores where it ran, else the grid's;
 * ``guard``: the scores of the grid posterior (:func:`recon.analysis.inverse.grid_posterior`,
   an exact quadrature of the same posterior, no sampler) of the one-speed tests ``GUARD_TESTS``
   with the evidence ``all``, computed here; ``tests/test_inverse_scores.py`` computes them again
@@ -100,11 +101,20 @@ def measured(folders: list[Path]) -> dict:
         entry = by_set.setdefault(key, {"rows": [], "scenes": {}})
         entry["rows"] += rows
         entry["scenes"].update(summary.get("scenes", {}))
+    for evidence in sorted({k.split("/")[0] for k in by_set}):
+        sampler, grid = by_set.get(evidence), by_set.get(f"{evidence}/grid")
+        if sampler and grid:  # every test once: the sampler's where it ran, else the grid's
+            ran = {r.scene for r in sampler["rows"]}
+            extra = [r for r in grid["rows"] if r.scene not in ran]
+            if extra:
+                by_set[f"{evidence}/combined"] = {
+                    "rows": sampler["rows"] + extra,
+                    "scenes": {**{k: v for k, v in grid["scenes"].items() if k not in ran}, **sampler["scenes"]}}
     out = {}
     for key, entry in sorted(by_set.items()):
         evidence = key.split("/")[0]
         s = inverse_summary(entry["rows"], evidence, entry["scenes"])
-        s["method"] = "grid" if key.endswith("/grid") else "sampler"
+        s["method"] = key.split("/")[1] if "/" in key else "sampler"
         seconds = [v["seconds"] for v in entry["scenes"].values() if v.get("seconds") is not None]
         s["seconds_per_test"] = {"mean": sum(seconds) / len(seconds), "max": max(seconds)} if seconds else None
         cpu = [v["cpu_seconds"] for v in entry["scenes"].values() if v.get("cpu_seconds") is not None]
@@ -168,6 +178,7 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--record", action="store_true", help=f"rewrite {RECORD.relative_to(ROOT)}")
     p.add_argument("--settings", default="", help="the runs' settings as run, e.g. '--walkers 8 --steps 400 --seed 0'")
     p.add_argument("--workers", type=int, default=None, help="the guard's workers")
+    p.add_argument("--png", type=Path, help="inverse.png of each measured set: FILE with the set's name added")
     args = p.parse_args(argv)
     if args.grid:
         if args.grid_out is None:
@@ -178,6 +189,17 @@ def main(argv: list[str] | None = None) -> int:
             return 0
     m = measured(args.folders)
     print(goals_table(m))
+    if args.png:
+        from recon.analysis.inverse import InverseRow
+        from recon.presentation.pictures.validation_plot import inverse_figure
+        from recon.render import save_figure
+
+        for key, s in m.items():
+            rows = [InverseRow(r["scene"], r["vehicle"], r["role"], float(r["measured_speed"]), float(r["median"]),
+                               float(r["q05"]), float(r["q95"]), r["converged"] == "true") for r in s["rows"]]
+            path = args.png.with_name(f"{args.png.stem}_{key.replace('/', '_')}{args.png.suffix}")
+            save_figure(inverse_figure(rows, s), path)
+            print(f"wrote {path}")
     if args.record:
         import tomllib
 

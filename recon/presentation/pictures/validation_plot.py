@@ -106,7 +106,8 @@ def inverse_figure(rows: list, summary: dict) -> Figure:
     ax.set_yticks(range(len(rows)))
     ax.set_yticklabels([f"{r.scene} {r.vehicle} ({r.role})" for r in rows], fontsize=7)
     ax.set_ylim(max(len(rows), 4) - 0.5, -0.5)  # a bar keeps its height however few the rows (top to bottom)
-    ax.set_xlim(left=0.0)  # from standing: a width reads against the speed
+    ends = [x for r in rows for x in (r.q95, r.measured_speed) if x is not None]
+    ax.set_xlim(0.0, 1.06 * max(ends) if ends else None)  # from standing: a width reads against the speed
     ax.set_xlabel("impact speed [m/s]")
     ax.grid(True, axis="x", lw=0.3, color="0.85")
     a = summary["all"]
