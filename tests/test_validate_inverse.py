@@ -62,3 +62,25 @@ def test_a_row_is_scored_against_the_measured_speed():
     assert s["all"]["mean_width_pct"] == pytest.approx((30 + 35 + 25) / 3) and s["all"]["converged"] == 2
     assert s["roles"]["striking"]["n"] == 2 and s["roles"]["struck"]["covered"] == 0
     assert s["goals"]["coverage_pct"]["met"] is False and s["goals"]["mean_width_pct"]["met"] is True
+
+
+def test_ctrl_c_in_validate_inverse_writes_the_tests_so_far_and_exits_130(tmp_path, monkeypatch):
+    import recon.analysis.posterior as posterior
+
+    real = posterior._point_task
+    calls = {"n": 0}
+
+    def stopped(task):  # type: ignore[no-untyped-def]
+        calls["n"] += 1
+        if calls["n"] == 8:  # the start (4 walkers), then a few steps in (a proposal out of bounds is not run)
+            raise KeyboardInterrupt
+        return real(task)
+
+    monkeypatch.setattr(posterior, "_point_task", stopped)
+    out = tmp_path / "inv"
+    assert main(["validate", "--inverse", str(RICSAC / "ricsac03.toml"), str(RICSAC / "ricsac04.toml"), "--out",
+                 str(out), "--walkers", "4", "--steps", "5", "--workers", "1"]) == 130
+    summary = json.loads((out / "inverse_summary.json").read_text())
+    assert summary["interrupted"] is True and summary["tests_left_out"] == ["ricsac04"]
+    assert summary["scenes"]["ricsac03"]["interrupted"] is True and summary["all"]["n"] == 1
+    assert "Interrupted (Ctrl-C)" in (out / "validation.md").read_text()

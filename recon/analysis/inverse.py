@@ -212,7 +212,7 @@ def inverse_summary(rows: list[InverseRow], evidence: str, scene_summaries: dict
     if scene_summaries:
         out["scenes"] = {name: {"seconds": s.get("seconds"), "cpu_seconds": s.get("cpu_seconds"), "evaluations": s.get("evaluations"),
                                 "steps": s.get("steps"), "walkers": s.get("walkers"), "converged": s.get("converged"),
-                                "converged_reason": s.get("converged_reason"), "failed": s.get("failed")}
+                                "interrupted": bool(s.get("interrupted")), "converged_reason": s.get("converged_reason"), "failed": s.get("failed")}
                          for name, s in scene_summaries.items()}
     return out
 
@@ -248,6 +248,9 @@ def inverse_markdown(summary: dict) -> str:
     for role, g in summary["roles"].items():
         lines.append(f"| {role} | {g['n']} | {f(g['mean_abs_relative_error_pct'])} % | {g['covered']} of {g['n']} | "
                      f"{f(g['mean_width_pct'])} % | {g['converged']} |")
+    if summary.get("interrupted"):
+        lines += ["", f"**Interrupted (Ctrl-C)**: the tests up to it only; left out: "
+                      f"{', '.join(summary.get('tests_left_out', [])) or 'none'}."]
     if a["converged"] < a["n"]:
         lines += ["", f"**{a['n'] - a['converged']} of {a['n']} vehicles' posteriors did NOT converge** (too few steps, "
                       "inverse_summary.json has each scene's reason): their scores are those of an unfinished chain, "

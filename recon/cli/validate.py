@@ -13,6 +13,7 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import sys
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
@@ -138,17 +139,33 @@ def _inverse(args: argparse.Namespace, paths: list) -> int:
         for path in paths:  # every scene checked before anything runs
             inverse_problem(path, args.evidence)
     rows, summaries = [], {}
+    interrupted = False
     for path in paths:
-        with held_warnings():
-            scene_rows, summary = inverse_scene(path, args.evidence, walkers=args.walkers, steps=args.steps,
-                                                seed=args.seed, workers=args.workers)
+        try:
+            with held_warnings():
+                scene_rows, summary = inverse_scene(path, args.evidence, walkers=args.walkers, steps=args.steps,
+                                                    seed=args.seed, workers=args.workers)
+        except KeyboardInterrupt:  # before the posterior's first step finished: nothing of this test
+            interrupted = True
+            print(f"{Path(path).stem}: interrupted (Ctrl-C) before its first step finished; left out", file=sys.stderr)
+            break
         rows += scene_rows
         summaries[Path(path).stem] = summary
-        verdict = "converged" if summary["converged"] else "NOT converged"
+        verdict = ("interrupted (Ctrl-C)" if summary.get("interrupted") else
+                   "converged" if summary["converged"] else "NOT converged")
         print(f"{Path(path).stem}: {verdict}, {summary['evaluations']} runs in {summary['seconds']:.0f} s: "
               + ", ".join(f"{r.vehicle} median {r.median:.3g} m/s [{r.q05:.3g} to {r.q95:.3g}] against "
                           f"{r.measured_speed:.3g}" for r in scene_rows))
+        if summary.get("interrupted"):
+            interrupted = True
+            break
+    if interrupted and not rows:
+        print("recon validate --inverse: interrupted before any test had a posterior; nothing written", file=sys.stderr)
+        return 130
     result = inverse_summary(rows, args.evidence, summaries)
+    if interrupted:
+        result["interrupted"] = True
+        result["tests_left_out"] = [Path(p).stem for p in paths if Path(p).stem not in summaries]
     with StagedFiles(args.out) as files:
         files.text("inverse.csv", inverse_csv(rows))
         files.text("inverse_summary.json", json.dumps(_finite(result), indent=1, allow_nan=False) + "\n")
@@ -159,4 +176,8 @@ def _inverse(args: argparse.Namespace, paths: list) -> int:
           f"inverse.png: impact-speed error of the median {a['mean_abs_relative_error_pct'] or float('nan'):.1f} % mean "
           f"absolute; 90 % interval covers {a['covered']} of {a['n']}; mean width "
           f"{a['mean_width_pct'] or float('nan'):.1f} %; {a['converged']} of {a['n']} from converged posteriors")
+    if interrupted:
+        print(f"interrupted (Ctrl-C): the files hold the tests up to it; left out: "
+              f"{', '.join(result['tests_left_out']) or 'none'}", file=sys.stderr)
+        return 130
     return 0
