@@ -84,3 +84,12 @@ def test_ctrl_c_in_validate_inverse_writes_the_tests_so_far_and_exits_130(tmp_pa
     assert summary["interrupted"] is True and summary["tests_left_out"] == ["ricsac04"]
     assert summary["scenes"]["ricsac03"]["interrupted"] is True and summary["all"]["n"] == 1
     assert "Interrupted (Ctrl-C)" in (out / "validation.md").read_text()
+
+
+def test_the_inverse_flags_alone_are_one_line(tmp_path, capsys):
+    out = tmp_path / "v"
+    assert main(["validate", str(RICSAC / "ricsac01.toml"), "--out", str(out), "--evidence", "damage"]) == 2
+    assert capsys.readouterr().err.strip() == "--evidence: only with --inverse (the forward validation runs each scene once)"
+    assert main(["validate", "--inverse", str(RICSAC / "ricsac01.toml"), "--out", str(out), "--set",
+                 "impact.restitution=0"]) == 2
+    assert "--set: not with --inverse" in capsys.readouterr().err and not out.exists()

@@ -42,8 +42,8 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
                         "DIR/inverse.csv, inverse_summary.json, validation.md, inverse.png")
     p.add_argument("--evidence", choices=("all", "damage"), default="all",
                    help="with --inverse: everything but delta-V (all, default) or crush profiles and PDOF alone (damage)")
-    p.add_argument("--walkers", type=int, default=None, metavar="N", help="with --inverse: walkers of each posterior")
-    p.add_argument("--steps", type=int, default=2000, metavar="N", help="with --inverse: the most steps of each posterior")
+    p.add_argument("--walkers", type=int, default=None, metavar="N", help="with --inverse: walkers of each posterior (default: max(16, 4 x its unknowns))")
+    p.add_argument("--steps", type=int, default=2000, metavar="N", help="with --inverse: the most steps of each posterior (it stops when converged; default 2000)")
     p.add_argument("--seed", type=int, default=0, help="with --inverse: the posterior's seed")
     p.add_argument("--workers", type=int, default=None, help="with --inverse: worker processes (default: every core)")
     p.add_argument("--set", dest="sets", action="append", default=[], metavar="NAME=VALUE",
@@ -68,6 +68,12 @@ def run(args: argparse.Namespace) -> int:
             raise ReconError(f"--set {text!r}: {name} is already set by an earlier --set")
         overrides[name] = values[0]
     paths = scene_paths(args.paths)
+    if not args.inverse:
+        given = [flag for flag, value, default in (("--evidence", args.evidence, "all"), ("--walkers", args.walkers, None),
+                                                     ("--steps", args.steps, 2000), ("--seed", args.seed, 0),
+                                                     ("--workers", args.workers, None)) if value != default]
+        if given:
+            raise ReconError(f"{given[0]}: only with --inverse (the forward validation runs each scene once)")
     if args.inverse:
         if overrides:
             raise ReconError("--set: not with --inverse (the staged tests are reconstructed as written)")
