@@ -117,6 +117,9 @@ def rest_cloud_figure(evidence: list, rows: list[dict], result: dict | None = No
     ax = fig.axes[0]
     ax.set_title(ax.get_title().replace("rest positions of the samples", "rest positions of the posterior's draws"),
                  fontsize=9)
+    for legend in [a.get_legend() for a in fig.axes] + list(fig.legends):
+        for text in legend.get_texts() if legend is not None else ():
+            text.set_text(text.get_text().replace("of a sample", "of a draw"))  # the posterior's words
     return fig
 
 
