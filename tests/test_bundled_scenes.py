@@ -35,7 +35,9 @@ def _kind(path: Path) -> str:
 SCENES = [p for p in ALL_TOML if _kind(p) == "scene"]
 IDS = [str(p.relative_to(ROOT / "scenes").with_suffix("")) for p in SCENES]
 #: drawn and reported in the fast tier: the paper's scene, a RICSAC (CRASH3) one, an obstacle, a pre-impact phase
-FAST_PICTURES = {"paper_table1", "ricsac/ricsac07", "wall_glance", "intersection_case"}
+FAST_PICTURES = {"paper_table1", "ricsac/ricsac07", "wall_glance", "intersection_case", "truck_trailer_car"}
+#: scenes of a loss of control without a collision (a jackknife): they must run to rest without an impact
+NO_IMPACT = {"jackknife"}
 
 
 def _strict_loads(text: str) -> object:
@@ -79,7 +81,9 @@ def test_scene_checks_runs_and_writes_plain_json(path, runs, capsys):
     text = (out / "result.json").read_text(encoding="utf-8")
     data = _strict_loads(text)
     assert data["schema"] == "recon.result/1"
-    assert data["impacts"], f"{name}: no impact"
+    assert bool(data["impacts"]) != (name in NO_IMPACT), f"{name}: {len(data['impacts'])} impacts"
+    if name in NO_IMPACT:
+        assert all(v["final"]["at_rest"] for v in data["vehicles"].values())
     for vid, vehicle in data["vehicles"].items():
         assert len(vehicle["trajectory"]) > 2, vid
         assert vehicle["inputs"]["values"]["mass"] > 0

@@ -25,7 +25,7 @@ from recon.simulation.road import RoadFriction
 from recon.simulation.vehicle import kernels as vk
 from recon.simulation.vehicle.model import WheelSet, wheel_forces
 from recon.tires import TIRE_MODELS, get_tire_model
-from tests.scenes import car_scene
+from tests.scenes import car_scene, combination_scene
 
 ROOT = Path(__file__).resolve().parents[1]
 BUNDLED = sorted((ROOT / "scenes").glob("*.toml"))
@@ -109,6 +109,38 @@ def test_every_built_in_model_with_zones_load_transfer_and_brakes_runs_the_same_
     # and the run really exercised the zone and the inputs: it went somewhere else than straight on
     end = compiled.vehicles["car"].final
     assert abs(end["y"]) > 0.5
+
+
+def _everything_combination(model: str):  # type: ignore[no-untyped-def]
+    """A tractor and its semitrailer on many axles (dual tires, a three-axle group, the kingpin load
+    on the tractor), both with the general load transfer, over a friction zone, with braked and
+    locked wheels, driver inputs that steer and brake, and absolute stiffnesses."""
+    params = {"linear": {"cornering_stiffness": 4e5}, "fiala": {"longitudinal_stiffness": 9e5},
+              "dugoff": {"cornering_coefficient": 12.0}, "magic_formula": {"B": 8.0, "C": 1.7, "E": 0.9}}
+    braked = {"axle1_left": 0.3, "axle2_right": "locked"} if model != "coulomb" else "unlocked"
+    return combination_scene(
+        tractor={"speed": 16.0, "tire_model": model, "tire_params": params.get(model, {}), "wheels": braked,
+                 "cg_height": 1.1, "yaw_rate_deg_s": 5.0,
+                 "inputs": [[0.0, 0.0, 0.0], [0.6, 5.0, 0.0], [1.5, -3.0, 0.3], [3.0, 0.0, 0.7]]},
+        trailer={"tire_model": model, "tire_params": params.get(model, {}), "cg_height": 1.8,
+                 "wheels": {"axle3": 0.4} if model != "coulomb" else "unlocked"},
+        simulation={"duration": 5.0},
+        road={"zones": [{"polygon": [[10.0, -8.0], [40.0, -8.0], [45.0, 20.0], [8.0, 12.0]], "mu": 0.35,
+                         "name": "gravel"}]})
+
+
+@pytest.mark.parametrize("model", MODELS)
+def test_a_combination_on_many_axles_runs_the_same_both_ways(monkeypatch, model):
+    """Many axles, dual tires, the kingpin's load and the general load transfer: the compiled
+    phase gives the Python reference's numbers to the last bit here too."""
+    scene = _everything_combination(model)
+    compiled = recon.simulate(scene)
+    seam, models = _seam_run(monkeypatch, scene)
+    assert sum(m.calls for m in models) > 100
+    assert _max_relative_difference(compiled, seam) == 0.0  # to the last bit
+    for a, b in zip(compiled.hitches, seam.hitches):  # the couplings' forces too
+        assert a["samples"] == b["samples"]
+    assert abs(compiled.hitches[0]["samples"][-1][1]) > 0.5  # it turned: the articulation opened
 
 
 def test_a_foreign_tire_model_still_drives_its_vehicle_through_the_seam():
