@@ -70,6 +70,12 @@ def test_a_free_combination_keeps_its_momentum_through_an_impact(model: str, str
     p, l, _ = _momenta(scene, result, end)
     assert np.max(np.abs(p - p0)) <= 1e-9 * np.linalg.norm(p0)
     assert abs(l - l0) <= 1e-9 * scale, (l - l0) / scale
+    # and the pin holds: the coupling point and the kingpin stay one point (0.1 mm), through the blow
+    # and the spin after it (measured: 2e-6 .. 5e-5 m; a wrong pin impulse opens it by centimetres)
+    hitch = scene.vehicle("trailer").hitch
+    gap = np.linalg.norm(_path(result.vehicles["tractor"].trajectory, hitch.at)
+                         - _path(result.vehicles["trailer"].trajectory, hitch.kingpin), axis=1)
+    assert gap.max() <= 1e-4, gap.max()
 
 
 def test_the_coupling_impulses_on_the_two_bodies_are_equal_and_opposite():
@@ -107,19 +113,23 @@ def test_the_coupling_impulses_on_the_two_bodies_are_equal_and_opposite():
     assert np.linalg.norm(coupling.impulse) == pytest.approx(coupling.pivot.impulse, rel=1e-6)
 
 
-def test_straight_free_rolling_keeps_the_articulation_at_zero_and_pulls_c_rr_times_the_kingpin_load():
+@pytest.mark.parametrize("heading", [0.0, 127.0])
+def test_straight_free_rolling_keeps_the_articulation_at_zero_and_pulls_c_rr_times_the_kingpin_load(heading: float):
     """Rolling straight at c_rr = 0.01: the whole combination decelerates at c_rr g, the trailer's
-    own wheels brake only its axle load, so the tractor holds it back by c_rr F_kingpin."""
-    scene = combination_scene(simulation={"duration": 4.0, "output_interval": 0.1})
+    own wheels brake only its axle load, so the tractor holds it back by c_rr F_kingpin: in the
+    tractor's axes (x forward) a force -c_rr F_kingpin along x and none across, whatever the heading."""
+    scene = combination_scene(tractor={"heading_deg": heading}, simulation={"duration": 4.0, "output_interval": 0.1})
     result = recon.simulate(scene)
     h = result.hitches[0]
     kingpin = combination_loads(scene.vehicles, G)["trailer"].kingpin
     samples = np.array(h["samples"])
-    assert np.all(samples[:, 1] == 0.0) and np.all(samples[:, 3] == 0.0)
+    assert np.all(np.abs(samples[:, 1]) <= 1e-9) and np.all(np.abs(samples[:, 3]) <= 1e-6 * 0.01 * kingpin)
     assert samples[1:, 2] == pytest.approx(-0.01 * kingpin, rel=1e-6)
-    final = result.vehicles["tractor"].final
-    assert final["vx"] == pytest.approx(15.0 - 0.01 * G * 4.0, rel=1e-9)
-    assert result.vehicles["trailer"].final["vx"] == pytest.approx(final["vx"], rel=1e-12)
+    direction = np.array((math.cos(math.radians(heading)), math.sin(math.radians(heading))))
+    speed = 15.0 - 0.01 * G * 4.0
+    for vid in ("tractor", "trailer"):
+        final = result.vehicles[vid].final
+        assert (final["vx"], final["vy"]) == pytest.approx(tuple(speed * direction), rel=1e-9, abs=1e-9)
 
 
 def _fit_circle(xy: np.ndarray) -> float:

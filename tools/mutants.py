@@ -47,6 +47,8 @@ ROOT = Path(__file__).resolve().parents[1]
 #: the law tests, fastest first (``-x`` stops at the first failure, so order is speed)
 LAW_TESTS = (
     "tests/test_law_residuals.py",
+    "tests/test_many_axles.py",
+    "tests/test_law_trailers.py",
     "tests/test_law_tire_closed_forms.py",
     "tests/test_tire_models.py",
     "tests/test_law_contact_kinematics.py",
@@ -104,6 +106,9 @@ TIRES = "recon/simulation/tires/models.py"
 FIT, RESIDUALS = "recon/analysis/reconstruct.py", "recon/analysis/residuals.py"
 REPORT = "recon/result/impact_report.py"
 WELD, WELDS = "recon/simulation/weld.py", "recon/simulation/engine/welds.py"
+STATICS, COUPLING, HITCHES = ("recon/scene/statics.py", "recon/simulation/vehicle/coupling.py",
+                              "recon/simulation/engine/hitches.py")
+LOADER = "recon/scene/toml_loader.py"
 
 MUTANTS: tuple[Mutant, ...] = (
     # --- the crush model's pure functions (recon/simulation/impact/crush.py) ---------------------
@@ -402,6 +407,59 @@ MUTANTS: tuple[Mutant, ...] = (
     _m("M188", RESIDUALS, "combined_rest scored at the plain mean of the CGs, not the mass-weighted common CG",
        ("        total, sx, sy = total + mass, sx + mass * x, sy + mass * y\n",
         "        total, sx, sy = total + 1.0, sx + x, sy + y\n")),
+    # --- many axles and combinations: statics, the coupling, the hitches (issue 22) ------------------
+    _m("M160", STATICS, "the load shared equally among the supports (W / n), not linear in x (equal springs)",
+       ("    return tuple(a + b * x for x in xs)\n", "    return tuple(weight / n + 0.0 * (a + b * x) for x in xs)\n")),
+    _m("M161", STATICS, "a semitrailer's kingpin load not carried by its tractor (its axles carry only its own weight)",
+       ("            weight += load\n", "            weight += 0.0 * load\n")),
+    _m("M162", STATICS, "the kingpin load put on the tractor at its CG, not at its coupling point (no moment)",
+       ("            moment += load * child.hitch.at[0]  # type: ignore[union-attr]\n", "            moment += 0.0\n")),
+    _m("M163", STATICS, "the pitch moment spread with the wrong sign (braking unloads the front axle)",
+       ("    return support_loads(xs, 0.0, 1.0)\n", "    return support_loads(xs, 0.0, -1.0)\n")),
+    _m("M164", VEHICLE, "twin tires each at the pair's whole load, not half of it (twice the grip)",
+       ("                tire = wheels.tire.force(alpha, 0.0, 0.5 * load, mu)\n",
+        "                tire = wheels.tire.force(alpha, 0.0, load, mu)\n")),
+    _m("M165", VEHICLE, "the roll moment moved off the right wheels onto the left (a left turn loads the inner wheels)",
+       ("            ky=tuple(sign * roll / a.track for a, _, _, roll in per_axle for sign in (-1.0, 1.0)),",
+        "            ky=tuple(sign * roll / a.track for a, _, _, roll in per_axle for sign in (1.0, -1.0)),")),
+    _m("M166", COUPLING, "the pin impulse without the tower's rotation at its pin (the 2x2 compliance's k22 term)",
+       ("    k22 = inv + (cbx / ib) * pbx + (cax / ia) * pax\n", "    k22 = inv + (cbx / ib) * pbx\n")),
+    _m("M167", COUPLING, "the pin's gap-closing target dropped (only the velocities matched: a drift stays open)",
+       ("    ux = ub[0] - ua[0] + (kingpin[0] - at[0]) / dt", "    ux = ub[0] - ua[0]"),
+       ("    uy = ub[1] - ua[1] + (kingpin[1] - at[1]) / dt", "    uy = ub[1] - ua[1]")),
+    _m("M168", HITCHES, "the tower's half of the pin impulse applied at its CG, not at the pin (a torque out of nothing)",
+       ("                a.apply_impulse_at_world_point((-jx, -jy), point)\n",
+        "                a.apply_impulse_at_world_point((-jx, -jy), a.position)\n")),
+    _m("M169", HITCHES, "the coupling impulse of an impact step only its last correction round, not their sum",
+       ("                c.impulse = (c.impulse[0] + jx, c.impulse[1] + jy)\n", "                c.impulse = (jx, jy)\n")),
+    _m("M170", HITCHES, "the coupling force measured without the road's forces on the towed body (m dv alone)",
+       ("            jx = body.mass * (body.velocity.x - vx) - (fx + sx) * dt\n",
+        "            jx = body.mass * (body.velocity.x - vx)\n"),
+       ("            jy = body.mass * (body.velocity.y - vy) - (fy + sy) * dt\n",
+        "            jy = body.mass * (body.velocity.y - vy)\n")),
+    _m("M171", HITCHES, "a trailer's coupling force without what it passes on to the trailer it tows (a chain)",
+       ("            for d in self._towing[c.towed]:  # what it passed on to the vehicles it tows\n",
+        "            for d in ():  # what it passed on to the vehicles it tows\n")),
+    _m("M172", HITCHES, "the coupling force turned into the tower's axes the wrong way (R(theta), not R(-theta))",
+       ("            c.force = ((cos * jx + sin * jy) / dt, (-sin * jx + cos * jy) / dt)\n",
+        "            c.force = ((cos * jx - sin * jy) / dt, (sin * jx + cos * jy) / dt)\n")),
+    _m("M173", HITCHES, "the coupling breaks only at twice its release_force",
+       ("            if release is not None and size >= release * (1.0 - 1e-9):\n",
+        "            if release is not None and size >= 2.0 * release:\n")),
+    _m("M174", HITCHES, "the articulation stop's correction unbounded (pymunk's default max_bias: it throws the trailer back)",
+       ("                stop.max_bias = STOP_MAX_BIAS\n", "                pass\n")),
+    _m("M175", HITCHES, "the pin anchored on the towed body at the coupling point's coordinates, not at its kingpin",
+       ("            pivot = pymunk.PivotJoint(a, b, tuple(hitch.at), tuple(hitch.kingpin))\n",
+        "            pivot = pymunk.PivotJoint(a, b, tuple(hitch.at), tuple(hitch.at))\n")),
+    _m("M176", LOADER, "a towed vehicle's velocity at t = 0 without the combination's rotation (omega x r)",
+       ("    return (px + rx, py + ry), heading, (vx - w * ry, vy + w * rx), yaw_rate\n",
+        "    return (px + rx, py + ry), heading, (vx, vy), yaw_rate\n")),
+    _m("M177", LOADER, "articulation_deg turning the towed vehicle left of its tower, not right (the sign)",
+       ("    heading = tower_heading - h.articulation_deg\n", "    heading = tower_heading + h.articulation_deg\n")),
+    _m("M178", WORLD, "a combination's bodies latched at rest one by one, not as one",
+       ("            group = self._group_members[k]\n", "            group = [k]\n")),
+    _m("M179", STATICS, "the kingpin no support of a semitrailer's (its axles alone carry it: the CG outside them)",
+       ("        on_kingpin = kingpin_supports(v)\n", "        on_kingpin = False\n")),
     # --- the impact's end (recon/simulation/impact/incremental.py) -------------------------------------------
     _m("M112", INC, "Eq. 10 one step late: the second step without new crushed area ends the impact, not the first",
        ("            return ImpactStep(contact=False, finished=True, impulse=np.zeros(2))\n",
