@@ -78,6 +78,33 @@ def test_a_free_combination_keeps_its_momentum_through_an_impact(model: str, str
     assert gap.max() <= 1e-4, gap.max()
 
 
+def test_a_blow_that_opens_the_articulation_past_its_stop_is_held_there():
+    """In free flight, articulated 14.9 deg against a 15 deg stop, a car strikes the semitrailer's
+    right side behind its CG and swings it further round: while the blow lasts the stop holds the
+    articulation (a plastic stop: its couple takes the opening rate to zero, no bounce), within
+    0.5 deg of it, and the couple, equal and opposite on the two bodies, keeps P and L (1e-9)."""
+    hitch = {**combination_dict()["vehicles"][1]["hitch"], "articulation_limit_deg": 15.0, "articulation_deg": 14.9}
+    trailer = combination_scene(tires=False, trailer={"hitch": hitch}).vehicle("trailer")
+    h = math.radians(trailer.heading_deg)  # the car 4 m behind the trailer's CG, 3.7 m to its right, heading at it
+    at = (trailer.position[0] - 4.0 * math.cos(h) + 3.7 * math.sin(h), trailer.position[1] - 4.0 * math.sin(h) - 3.7 * math.cos(h))
+    car = {**CAR, "position": list(at), "heading_deg": trailer.heading_deg + 90.0, "speed": 20.0}
+    scene = combination_scene(tires=False, trailer={"hitch": hitch}, others=[car],
+                              simulation={"duration": 0.3, "stop_at_rest": False, "output_interval": 0.002})
+    result = recon.simulate(scene)
+    first = result.impacts[0]
+    samples = np.array(result.hitches[0]["samples"])
+    during = samples[(samples[:, 0] >= first.t_start) & (samples[:, 0] <= first.t_end), 1]
+    assert len(during) > 20 and during.max() >= 15.0 - 1e-6  # it reached the stop in the blow
+    assert during.min() >= 15.0 - 0.5 and during.max() <= 15.0 + 0.5
+    times = [r[0] for r in result.vehicles["car"].trajectory]
+    start = max(k for k, t in enumerate(times) if t <= first.t_start + 1e-12)
+    end = min(k for k, t in enumerate(times) if t >= first.t_end - 1e-12)
+    p0, l0, scale = _momenta(scene, result, start)
+    p, l, _ = _momenta(scene, result, end)
+    assert np.max(np.abs(p - p0)) <= 1e-9 * np.linalg.norm(p0)
+    assert abs(l - l0) <= 1e-9 * scale, (l - l0) / scale
+
+
 def test_the_coupling_impulses_on_the_two_bodies_are_equal_and_opposite():
     """Step by step through an impact on the tractor (free flight): the trailer's momentum changes
     by the coupling's impulse alone, and the tractor's by minus it plus the impact's (minus the
@@ -197,6 +224,19 @@ def test_a_combination_comes_to_rest_as_one():
     share = sum(loads["tractor"].axles) / (40000.0 * G)
     decel = 0.7 * G * share + 0.01 * G * (1.0 - share)
     assert a["x"] == pytest.approx(15.0 ** 2 / (2.0 * decel), rel=0.01)
+
+
+def test_a_combination_in_a_turn_is_latched_at_rest_in_one_step():
+    """Braking to rest in a tight turn with a coarse rest threshold (1 m/s): the trailer's CG, on the
+    inner path, is slow enough a while before the tractor's. A combination is latched as one, so no
+    sample has one body standing while the other still moves (the pin would drag the latched one)."""
+    scene = combination_scene(tractor={"speed": 4.0, "steer_deg": 25.0, "wheels": 0.1}, trailer={"wheels": 0.1},
+                              simulation={"duration": 20.0, "rest_speed": 1.0, "rest_yaw_rate_deg_s": 10.0})
+    result = recon.simulate(scene)
+    still = {vid: [r[4] == 0.0 and r[5] == 0.0 and r[6] == 0.0 for r in result.vehicles[vid].trajectory]
+             for vid in ("tractor", "trailer")}
+    assert any(still["tractor"]) and still["tractor"] == still["trailer"]
+    assert abs(result.hitches[0]["samples"][-1][1]) > 20.0  # it stopped articulated
 
 
 def test_the_combination_follows_its_tractor_at_t_0():
