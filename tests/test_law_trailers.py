@@ -361,3 +361,19 @@ def test_a_combination_has_no_pre_impact_phase_yet():
     with pytest.raises(SceneError, match="combination") as err:
         scene_from_dict(data)
     assert err.value.field == "vehicles[0].pre_impact"
+
+
+def test_recon_run_prints_each_coupling():
+    """A user reads the coupling's peak articulation against its stop, its largest force and
+    whether it held, one line per coupling."""
+    from recon.cli.run import summary_lines
+
+    hitch = {**combination_dict()["vehicles"][1]["hitch"], "release_force": 30e3}
+    car = {**CAR, "position": [-9.0, -5.0], "heading_deg": 90.0, "speed": 15.0}
+    data = recon.simulate(combination_scene(tires=False, trailer={"hitch": hitch}, others=[car],
+                                            simulation={"duration": 0.5, "stop_at_rest": False})).to_dict()
+    (line,) = [s for s in summary_lines(data) if s.startswith("coupling ")]
+    h = data["hitches"][0]
+    assert line.startswith("coupling tractor-trailer: articulation peak ")
+    assert f"(stop {h['articulation_limit_deg']:.0f} deg)" in line and f"{h['peak_force'] / 1e3:.1f} kN" in line
+    assert f"broke at t = {h['t_break']:.3f} s (release_force 30.0 kN)" in line

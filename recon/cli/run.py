@@ -118,6 +118,15 @@ def summary_lines(data: dict, units: str = "si") -> list[str]:
                 "held to the end")
         lines.append(f"engaged {'-'.join(weld['vehicles'])}: welded at t = {_num(weld['t_formed'], '.3f')} s, {held}; "
                      f"largest force {_num(weld['peak_force'] / 1e3, '.1f')} kN")
+    for hitch in data.get("hitches", []):
+        held = (f"broke at t = {_num(hitch['t_break'], '.3f')} s (release_force "
+                f"{_num(hitch['release_force'] / 1e3, '.1f')} kN)" if hitch.get("broke") else "held to the end")
+        final = hitch["samples"][-1][1] if hitch.get("samples") else 0.0
+        lines.append(f"coupling {hitch['towing']}-{hitch['towed']}: articulation peak "
+                     f"{_num(hitch['peak_articulation_deg'], '.1f')} deg at t = {_num(hitch['t_peak_articulation'], '.2f')} s "
+                     f"(stop {_num(hitch['articulation_limit_deg'], '.0f')} deg), {_num(final, '+.1f')} deg at the end; "
+                     f"largest force {_num(hitch['peak_force'] / 1e3, '.1f')} kN at t = "
+                     f"{_num(hitch['t_peak_force'], '.3f')} s; {held}")
     for vid, vehicle in data["vehicles"].items():
         f = vehicle["final"]
         speed = _num(math.hypot(f["vx"], f["vy"]) / per, ".2f")
