@@ -20,6 +20,8 @@ from recon.presentation.pictures.draw import (
     PRE_IMPACT_MARKERS,
     PRE_IMPACT_NAMES,
     at_rest,
+    draw_axles,
+    draw_couplings,
     draw_evidence,
     draw_impact_arrows,
     draw_impact_frame,
@@ -335,6 +337,9 @@ def compare_figure(first: dict, second: dict, *, every: float = 0.5, labels: tup
             for t in snapshot_times(result, every):
                 if t <= result["vehicles"][vid]["final"]["t"] + 1e-9:
                     draw_outline(ax, outline_at(result, vid, t), color=color, lw=0.7, ls=ls)
+            f = result["vehicles"][vid]["final"]
+            draw_axles(ax, result["vehicles"][vid], [f["t"], f["x"], f["y"], f["heading_deg"]], color=color)
+        draw_couplings(ax, result, snapshot_times(result, every))  # a combination's pins, as in the plan
     frame_axes(ax, np.vstack((plan_extent(first), plan_extent(second))))
     fig.canvas.draw()
     draw_scale_bar(ax)
