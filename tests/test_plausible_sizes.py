@@ -102,4 +102,8 @@ def test_no_bundled_vehicle_warns(path):
     assert _size_warnings(scene) == {}
     for v in scene.vehicles:
         k = math.sqrt(v.yaw_inertia / v.mass)
-        assert 0.5 < k < 2.0  # what the bands judge: radii of gyration of cars
+        if v.mass <= 3500.0:
+            assert 0.5 < k < 2.0  # what the bands judge: radii of gyration of cars
+        else:  # a truck or a semitrailer, outside the bands' light-vehicle data: near a uniform plate's
+            plate = math.sqrt((v.length ** 2 + v.width ** 2) / 12.0)
+            assert 0.7 * plate < k < 1.2 * plate
