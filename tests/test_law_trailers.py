@@ -345,6 +345,17 @@ def test_bad_hitches_get_one_line(change: dict, field: str, words: str):
     assert words in str(err.value) and "\n" not in str(err.value)
 
 
+def test_an_unknown_of_a_towed_vehicles_speed_is_refused_before_a_trial_runs():
+    data = combination_dict()
+    data["unknowns"] = {"vehicles.trailer.speed": [10.0, 20.0]}
+    with pytest.raises(SceneError) as err:
+        scene_from_dict(data)
+    assert err.value.field == "unknowns.vehicles.trailer.speed"
+    assert "make it vehicles.tractor.speed" in str(err.value) and "\n" not in str(err.value)
+    data["unknowns"] = {"vehicles.tractor.speed": [10.0, 20.0]}
+    assert scene_from_dict(data).unknowns[0].name == "vehicles.tractor.speed"
+
+
 def test_a_cycle_of_hitches_gets_one_line():
     data = combination_dict()
     data["vehicles"][0].update(hitch={"to": "trailer", "at": [-5.0, 0.0], "kingpin": [2.0, 0.0]})

@@ -468,7 +468,7 @@ def _read_hitch(t: Doc, raw: dict | None) -> Hitch | None:
         return None
     h = t.sub("hitch", raw)
     v = read_table(h, F.HITCH)
-    for key in ("position", "heading_deg", "speed", "velocity", "yaw_rate_deg_s"):
+    for key in TOWED_STATE_KEYS:
         if t.has(key):
             raise t.error(key, f"not for a towed vehicle: it follows from the hitch to {v['to']!r} (the towing "
                                "vehicle's pose and velocity, and hitch.articulation_deg); remove it")
@@ -792,6 +792,24 @@ def _chain_pose(by_id: dict[str, _Draft], draft: _Draft,
     return (px + rx, py + ry), heading, (vx - w * ry, vy + w * rx), yaw_rate
 
 
+#: a towed vehicle's keys that follow from its hitch (its tower's pose and motion at t = 0)
+TOWED_STATE_KEYS = ("position", "heading_deg", "speed", "velocity", "yaw_rate_deg_s")
+
+
+def _check_towed_unknowns(path: str, unknowns: Sequence, by_id: dict[str, _Draft]) -> None:
+    """An ``[unknowns]`` name of a towed vehicle's pose or motion is refused before any trial runs:
+    the combination is moved by the vehicle that leads it."""
+    for u in unknowns:
+        parts = u.name.split(".")
+        if len(parts) >= 3 and parts[0] == "vehicles" and parts[1] in by_id and parts[2] in TOWED_STATE_KEYS:
+            draft = by_id[parts[1]]
+            if draft.hitch is not None:
+                lead = _root(by_id, draft).id
+                raise SceneError(path, f"unknowns.{u.name}", f"{parts[1]!r} is towed: its {parts[2]} follows from "
+                                                             f"the hitch; make it vehicles.{lead}.{'.'.join(parts[2:])}"
+                                                             " (the combination's leading vehicle)")
+
+
 def _check_hitches(doc: Doc, drafts: Sequence[_Draft]) -> None:
     """Each hitch names another vehicle of the scene, and no chain of hitches closes on itself."""
     by_id = {d.id: (i, d) for i, d in enumerate(drafts)}
@@ -968,6 +986,7 @@ def scene_from_dict(data: dict[str, Any], path: str = "<scene>") -> Scene:
     engaged = _read_engaged(doc, vehicles, obstacles)
     evidence = read_evidence(data, path, [v.id for v in vehicles], {v.id: v.outline for v in vehicles})
     unknowns = read_unknowns(data, path)
+    _check_towed_unknowns(path, unknowns, by_id)
     for i, (draft, vehicle) in enumerate(zip(drafts, vehicles)):
         warnings.extend(vehicle_warnings(vehicle, f"vehicles[{i}]", draft.given, warnings))
     inputs: dict[str, str] = {}
