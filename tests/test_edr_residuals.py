@@ -186,3 +186,31 @@ def test_the_cg_accelerometer_is_the_impulse_in_the_axes_of_each_instant() -> No
         # quotes as delta_v_vector: the body turned meanwhile
         fixed = impact["delta_v_vector"][vid]
         assert math.hypot(dvx[0] - fixed[0], dvy[0] - fixed[1]) > 0.01 * size
+
+
+def test_the_common_evidence_path_takes_the_offset_either_way(exact: tuple[Path, dict]) -> None:
+    """fit, Monte Carlo and posterior score a trial through reconstruct.evaluate: a recorder's
+    entries are in its residuals and its objective (the sum of squared scaled values), and the
+    problem's ``nuisance`` says how the offset is taken out: marginalised, the objective is the
+    minimised one plus the offset entry's cost squared."""
+    import dataclasses
+
+    from recon.analysis.reconstruct import Problem, evaluate
+
+    folder, _ = exact
+    _evidence(folder, "time_offset = 0.005, module = [0.4, 0.2]")
+    case = folder / "case.toml"
+    case.write_text(case.read_text() + '[unknowns]\n"vehicles.a.speed" = ["30 km/h", "70 km/h"]\n')
+    problem = Problem.from_file(case)
+    assert problem.nuisance == "minimise"
+    low = evaluate(problem, {"vehicles.a.speed": 50 / 3.6})
+    marg = evaluate(dataclasses.replace(problem, nuisance="marginalise"), {"vehicles.a.speed": 50 / 3.6})
+    labels = [r["label"] for r in low.residuals]
+    assert labels == [r["label"] for r in marg.residuals] and "a.edr.pulse" in labels
+    assert low.objective == pytest.approx(sum(r["scaled"] ** 2 for r in low.residuals), rel=1e-12)
+    assert low.consistent and low.objective < 1e-2
+    cost = {r["label"]: r for r in marg.residuals}["a.edr.precrash_offset"]["scaled"]
+    assert cost > 0.5
+    assert marg.objective == pytest.approx(low.objective + cost ** 2, rel=1e-6, abs=1e-9)
+    off = evaluate(problem, {"vehicles.a.speed": 40 / 3.6})  # 10 km/h off: the recorder says so
+    assert not off.consistent and off.objective > 100 * low.objective + 10

@@ -59,6 +59,11 @@ class Problem:
     #: the scene file's text as read (best_fit.toml is it with the fitted values changed)
     source: str = ""
     evidence_tables: tuple = ()  #: the [[evidence]] tables as written, for the result.json a folder shows
+    #: how a recorder's asynchronous pre-crash offset is taken out of every trial's residuals
+    #: (:data:`recon.analysis.residuals.NUISANCE_MODES`): ``"minimise"`` for a fit or Monte Carlo
+    #: (the best offset), ``"marginalise"`` for a posterior (``dataclasses.replace(problem,
+    #: nuisance="marginalise")``: the likelihood averaged over the offset's uniform prior)
+    nuisance: str = "minimise"
 
     @classmethod
     def from_file(cls, path: str | Path, *, impact_model: str | None = None) -> Problem:
@@ -177,7 +182,7 @@ def evaluate(problem: Problem, values: dict) -> Trial:
                               f"{vid}.crushed_area": impact["crushed_area"][vid] if impact else math.nan,
                               f"{vid}.at_rest": bool(f.get("at_rest", True))})
     trial.outputs["energy_dissipated"] = sum(i["energy_dissipated"] for i in result["impacts"])
-    trial.residuals = residuals(result, problem.evidence)
+    trial.residuals = residuals(result, problem.evidence, nuisance=problem.nuisance)
     scaled = [r["scaled"] for r in trial.residuals]
     trial.objective = float(sum(s * s for s in scaled)) if all(math.isfinite(s) for s in scaled) else FAILED_OBJECTIVE
     trial.consistent = all(r["met"] for r in trial.residuals)
