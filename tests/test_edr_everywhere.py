@@ -93,3 +93,40 @@ def test_fit_and_montecarlo_score_it(tmp_path: Path) -> None:
     assert set(summary["evidence_met"]) == LABELS
     assert main(["report", str(mc)]) == 0
     assert "Event data recorder: car" in (mc / "report.html").read_text()
+
+
+def test_the_bundled_download_is_what_make_edr_writes_of_its_truth(tmp_path: Path) -> None:
+    """scenes/edr/ is a synthetic download of a documented truth: the command in truth.toml's header
+    writes it again byte for byte (same scene, same seed, same numbers)."""
+    import re
+    import subprocess
+    import sys
+
+    header = (ROOT / "scenes" / "edr" / "truth.toml").read_text()
+    command = re.search(r"python tools/make_edr\.py (.*?)\n#\s+(.*?)\n", header)
+    assert command, "truth.toml's header gives the command"
+    args = (command.group(1).rstrip(" \\") + " " + command.group(2)).split()
+    args[args.index("--out") + 1] = str(tmp_path)
+    done = subprocess.run([sys.executable, str(ROOT / "tools" / "make_edr.py"), *args], capture_output=True,
+                          text=True, cwd=ROOT)
+    assert done.returncode == 0, done.stderr
+    for name in ("car_precrash.csv", "car_pulse.csv"):
+        assert (tmp_path / name).read_text() == (ROOT / "scenes" / "edr" / name).read_text(), name
+    assert "SYNTHETIC" in (ROOT / "scenes" / "edr" / "car_pulse.csv").read_text().splitlines()[0]
+
+
+@pytest.mark.parametrize("args,line", [
+    (["missing.toml", "--vehicle", "car"], "missing.toml: file: not found"),
+    (["scenes/edr/truth.toml", "--vehicle", "bus"], "scenes/edr/truth.toml: no vehicle 'bus'"),
+    (["scenes/edr/truth.toml", "--vehicle", "car", "--module", "0.3"], "--module: must be two numbers"),
+    (["scenes/edr/truth.toml", "--vehicle", "car", "--offset", "0.2"], "--offset: the asynchronous offset is <= 0"),
+])
+def test_make_edr_refuses_in_one_line(tmp_path: Path, args: list, line: str) -> None:
+    import subprocess
+    import sys
+
+    done = subprocess.run([sys.executable, str(ROOT / "tools" / "make_edr.py"), *args, "--out", str(tmp_path / "o")],
+                          capture_output=True, text=True, cwd=ROOT)
+    assert done.returncode == 2 and done.stdout == ""
+    assert done.stderr.startswith(line) and len(done.stderr.strip().splitlines()) == 1, done.stderr
+    assert not (tmp_path / "o").exists()  # nothing half-written

@@ -49,10 +49,25 @@ def main(argv: list[str] | None = None) -> int:
     args = p.parse_args(argv)
 
     import recon
+    from recon.errors import ReconError
     from recon.result.edr import end_of_event, module_delta_v, precrash_at
 
+    try:
+        module = tuple(float(x) for x in args.module.split(","))
+    except ValueError:
+        module = ()
+    if len(module) != 2 or not all(np.isfinite(module)):
+        print(f"--module: must be two numbers x,y (m, body axes, y left), got {args.module!r}", file=sys.stderr)
+        return 2
+    if args.samples < 1 or not args.interval > 0.0 or not args.steering_ratio > 0.0:
+        print("--samples, --interval, --steering-ratio: must be positive", file=sys.stderr)
+        return 2
     rng = np.random.default_rng(args.seed)
-    scene = recon.load_scene(args.scene)
+    try:
+        scene = recon.load_scene(args.scene)
+    except ReconError as exc:  # one line: the file, the field and the reason
+        print(str(exc).splitlines()[0], file=sys.stderr)
+        return 2
     if args.vehicle not in [v.id for v in scene.vehicles]:
         print(f"{args.scene}: no vehicle {args.vehicle!r}", file=sys.stderr)
         return 2
@@ -60,7 +75,6 @@ def main(argv: list[str] | None = None) -> int:
     if offset > 0.0:
         print("--offset: the asynchronous offset is <= 0 (a sample lies at or before its nominal time)", file=sys.stderr)
         return 2
-    module = tuple(float(x) for x in args.module.split(","))
     result = recon.simulate(scene).to_dict()
     record = result["vehicles"][args.vehicle]["recorder"]
     t_c = record["first_contact"]
