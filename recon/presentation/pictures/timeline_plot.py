@@ -94,7 +94,7 @@ def draw_timeline(ax_distance: Axes, ax_speed: Axes, result: dict, *, units: str
                       zorder=4)
     if samples:  # a legend entry on the upper panel, whose legend is the figure's
         ax_distance.plot([], [], "+", ms=8, color="0.3", mew=1.6,
-                         label="recorded speed (event data recorder), at its fitted times")
+                         label="EDR speed, at its fitted times")
     for ax in (ax_distance, ax_speed):
         ax.axvline(0.0, color="0.6", lw=0.8, ls="--", zorder=0)
         ax.grid(True, lw=0.3, color="0.85")
