@@ -41,7 +41,7 @@ from recon.scene.model import WHEELS, AfterImpact, Chassis
 from recon.tires import TireModel
 
 __all__ = ["WheelSet", "body_drag", "brake_holds", "static_wheel_loads", "wheel_loads", "wheel_forces", "wheel_speeds",
-           "braking_in_force", "driver_inputs"]
+           "wheel_frame_velocity", "braking_in_force", "driver_inputs"]
 
 
 def static_wheel_loads(chassis: Chassis, mass: float, gravity: float) -> tuple[float, float, float, float]:
@@ -197,6 +197,17 @@ def brake_holds(brake: float, rolling_speed: float, speed: float) -> bool:
     return brake >= 1.0 or (brake > 0.0 and abs(rolling_speed) <= brake * speed)
 
 
+def wheel_frame_velocity(vbx, vby, yaw_rate, px, py, cd, sd):  # type: ignore[no-untyped-def]
+    """[m/s] ``(along, across)`` the wheel of the contact patch at ``(px, py)`` (body axes): the
+    CG velocity ``(vbx, vby)`` (body axes) plus ``yaw_rate`` times the lever arm, turned into the
+    wheel's frame (steered by the angle of cosine ``cd`` and sine ``sd``, counter-clockwise).
+    Floats or numpy arrays: the one place both the road's forces (:func:`wheel_forces`) and the
+    wheel-speed sensors (:func:`wheel_speeds`) take it from."""
+    ux, uy = vbx - yaw_rate * py, vby + yaw_rate * px  # contact-patch velocity, body axes
+    wx, wy = cd * ux + sd * uy, -sd * ux + cd * uy  # wheel frame
+    return wx, wy
+
+
 def wheel_forces(
     wheels: WheelSet, angle: float, velocity: tuple[float, float], yaw_rate: float,
     position: tuple[float, float], t: float, dt: float, mu_at: Callable[[float, float], float],
@@ -224,12 +235,11 @@ def wheel_forces(
     loads = wheel_loads(wheels, accel[0], accel[1])
     out = []
     for i, (px, py) in enumerate(wheels.positions):
-        ux, uy = vbx - yaw_rate * py, vby + yaw_rate * px  # contact-patch velocity, body axes
         if wheels.steered[i]:
             cd, sd = cos_d, sin_d
         else:
             cd, sd = 1.0, 0.0
-        wx, wy = cd * ux + sd * uy, -sd * ux + cd * uy  # wheel frame
+        wx, wy = wheel_frame_velocity(vbx, vby, yaw_rate, px, py, cd, sd)
         speed = math.hypot(wx, wy)
         if speed <= 1e-9:
             out.append((0.0, 0.0))
@@ -294,10 +304,8 @@ def wheel_speeds(wheels: WheelSet, angle, vx, vy, yaw_rate, t) -> np.ndarray:  #
     steer, brake_input = driver_inputs(wheels, t)
     out = np.zeros((len(np.atleast_1d(vbx)), len(wheels.positions)))
     for i, (px, py) in enumerate(wheels.positions):
-        ux, uy = vbx - yaw_rate * py, vby + yaw_rate * px  # contact-patch velocity, body axes
         d = steer if wheels.steered[i] else np.zeros_like(steer)
-        cd, sd = np.cos(d), np.sin(d)
-        wx, wy = cd * ux + sd * uy, -sd * ux + cd * uy  # wheel frame
+        wx, wy = wheel_frame_velocity(vbx, vby, yaw_rate, px, py, np.cos(d), np.sin(d))
         speed = np.hypot(wx, wy)
         brake = np.maximum(wheels.brake[i], brake_input)
         # brake_holds(brake, wx, speed), for every sample at once
