@@ -5,7 +5,9 @@
   while the CG still moves, a rolling one its ground speed.
 * Crash pulse: a collinear frontal into a stopped car, e = 0, one area stiffness: the maximum
   delta-V is ``m2 / (m1 + m2)`` times the closing speed, and the pulse is the compression of a
-  linear spring (derivation in :func:`test_collinear_pulse_is_the_quarter_sine_of_a_linear_spring`).
+  linear spring (derivation in :func:`test_collinear_pulse_is_the_quarter_sine_of_a_linear_spring`):
+  with e = 0 the compression's quarter of the spring's sine; with e = 1 the unloading adds the second
+  quarter, and the pulse is the half-sine of duration ``pi sqrt(m_eff / k_eff)``.
 * The module point: the yaw terms of an accelerometer away from the CG.
 """
 
@@ -156,6 +158,32 @@ def test_collinear_pulse_is_the_quarter_sine_of_a_linear_spring() -> None:
     # and the impact report agrees on the end of compression
     impact = result["impacts"][0]
     assert impact["t_end"] - impact["t_start"] == pytest.approx(quarter, rel=0.02)
+
+
+def test_elastic_collinear_pulse_is_the_half_sine_of_duration_pi_sqrt_m_over_k() -> None:
+    """The issue's half-sine: with e = 1 the unloading law (:mod:`recon.simulation.impact.restitution`,
+    ``F = F_max cos(w t)`` with ``w = F_max / P_r``) releases the linear spring of the compression
+    along the same line: ``F_max = k_eff v0 / Omega`` and ``P_r = P_c = m_eff v0`` give ``w = Omega``.
+    The acceleration is then a whole half-sine of duration ``pi sqrt(m_eff / k_eff)``, and the
+    striking car's delta-V is ``-(1 + e) m2 / (m1 + m2) v0 (1 - cos(Omega t)) / 2`` up to it, then
+    ``-(1 + e) m2 / (m1 + m2) v0``: twice the plastic one, at twice its time."""
+    m1, m2, v0, k, width = 1500.0, 1000.0, 15.0, 350e3, 1.8
+    doc = _collinear(m1, m2, v0, k, width, dt=2e-4)
+    doc["impact"]["restitution"] = 1.0
+    record = simulate(scene_from_dict(doc)).to_dict()["vehicles"]["a"]["recorder"]
+    m_eff, k_eff = m1 * m2 / (m1 + m2), 0.5 * k * width
+    omega = math.sqrt(k_eff / m_eff)
+    half = math.pi * math.sqrt(m_eff / k_eff)
+    dv_max = 2.0 * m2 / (m1 + m2) * v0
+    fine = np.arange(0.0, 0.3, 1e-4)
+    size = np.abs(module_delta_v(record, (0.0, 0.0), 0.0, fine)[0])
+    assert float(np.max(size)) == pytest.approx(dv_max, rel=0.02)
+    t_max = float(fine[np.nonzero(size >= (1.0 - 1e-4) * np.max(size))[0][0]])
+    assert t_max == pytest.approx(half, rel=0.02)
+    tau = np.arange(0.0, 0.25 + 1e-9, 0.01)
+    sampled = module_delta_v(record, (0.0, 0.0), 0.0, tau)[0]
+    exact = -0.5 * dv_max * (1.0 - np.cos(omega * np.minimum(tau, half)))
+    assert np.max(np.abs(sampled - exact)) < 0.02 * dv_max
 
 
 def test_collinear_pulse_converges_with_the_impact_step() -> None:
