@@ -214,3 +214,31 @@ def test_the_common_evidence_path_takes_the_offset_either_way(exact: tuple[Path,
     assert marg.objective == pytest.approx(low.objective + cost ** 2, rel=1e-6, abs=1e-9)
     off = evaluate(problem, {"vehicles.a.speed": 40 / 3.6})  # 10 km/h off: the recorder says so
     assert not off.consistent and off.objective > 100 * low.objective + 10
+
+
+def test_a_truncated_pulse_is_compared_as_recorded(exact: tuple[Path, dict]) -> None:
+    """A download cut before the run's pulse ends (Niehoff, Gabler et al., ESV 2005: a truncated
+    pulse under-reports the delta-V) is met all the same: the run's delta-V is taken at the file's
+    times, so its maximum is the cut one too; the note says the pulse is truncated. The whole
+    file's note gives the end of event instead."""
+    folder, result = exact
+    whole = (folder / "a_pulse.csv").read_text().splitlines(keepends=True)
+    rows = [line for line in whole if line[:1].isdigit()]
+    cut = [line for line in whole if not line[:1].isdigit()] + rows[:5]  # 0 .. 40 ms
+    (folder / "cut_pulse.csv").write_text("".join(cut))
+    full = _evidence(folder, "time_offset = 0.005, module = [0.4, 0.2]")
+    case = folder / "cut.toml"
+    case.write_text(SCENE + '[[evidence]]\nvehicle = "a"\nedr = { pulse = "cut_pulse.csv", time_offset = 0.005, '
+                    'module = [0.4, 0.2] }\n')
+    short = load_scene(case).evidence
+    got_full = {r["label"]: r for r in residuals(result, full)}
+    got_cut = {r["label"]: r for r in residuals(result, short)}
+    assert set(got_cut) == {"a.edr.pulse", "a.edr.delta_v_max", "a.edr.delta_v_max_time"}
+    assert all(r["met"] for r in got_cut.values())
+    assert "truncated" in got_cut["a.edr.pulse"]["note"]
+    assert "truncated" not in got_full["a.edr.pulse"]["note"] and "end of event" in got_full["a.edr.pulse"]["note"]
+    c_full = recorder_comparison(result, full[0])["pulse"]
+    c_cut = recorder_comparison(result, short[0])["pulse"]
+    assert c_cut["truncated"] and not c_full["truncated"]
+    assert c_cut["max_recorded"] < 0.8 * c_full["max_recorded"]  # the cut file under-reports the crash's delta-V
+    assert abs(got_cut["a.edr.delta_v_max"]["residual"]) < 1e-4  # and the run, read the same way, agrees
