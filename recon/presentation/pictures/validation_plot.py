@@ -49,7 +49,8 @@ def validation_figure(rows: Sequence, summary: dict) -> Figure:
     panels = [p for p in panels if p[3]]
     columns = min(4, max(1, len(panels)))
     lines = max(1, math.ceil(len(panels) / columns))
-    fig = Figure(figsize=(3.6 * columns, 3.4 * lines + 0.4))
+    # square panels: 3.6 in wide leave about 3 in of axes, with their titles and labels 3.6 in high
+    fig = Figure(figsize=(3.6 * columns, 3.6 * lines + 0.6), layout="constrained")
     if not panels:
         ax = fig.add_subplot(1, 1, 1)
         ax.text(0.5, 0.5, "no evidence to plot", ha="center", va="center")
@@ -86,6 +87,6 @@ def validation_figure(rows: Sequence, summary: dict) -> Figure:
     first = fig.axes[0] if panels[0][0] != "impulse" or len(fig.axes) < 2 else fig.axes[1]
     first.legend(fontsize=7, loc="upper left", frameon=False)
     settings = ", ".join(summary.get("settings") or []) or "the scene files as written"
-    fig.suptitle(f"recon against the measurement ({settings}); dashed: equal; dotted: a factor 1.5", fontsize=9)
-    fig.tight_layout(rect=(0, 0, 1, 0.96))
+    dotted = "; dotted: a factor 1.5" if any(p[0] == "crushed_area" for p in panels) else ""
+    fig.suptitle(f"recon against the measurement ({settings}); dashed: equal{dotted}", fontsize=9)
     return fig
