@@ -242,3 +242,27 @@ def test_a_truncated_pulse_is_compared_as_recorded(exact: tuple[Path, dict]) -> 
     assert c_cut["truncated"] and not c_full["truncated"]
     assert c_cut["max_recorded"] < 0.8 * c_full["max_recorded"]  # the cut file under-reports the crash's delta-V
     assert abs(got_cut["a.edr.delta_v_max"]["residual"]) < 1e-4  # and the run, read the same way, agrees
+
+
+def test_the_entries_carry_the_common_scale_fields(exact: tuple[Path, dict]) -> None:
+    """Every entry has ``scale`` and ``scale_kind`` as other evidence's: a standard deviation with
+    ``scaled = residual / scale``, or the offset, a nuisance of infinite scale whose ``scaled`` is its
+    cost. So a likelihood read as (residual / scale)^2 is the fit's objective (minimised offset)."""
+    folder, result = exact
+    evidence = _evidence(folder, "time_offset = 0.02, module = [0.4, 0.2]")  # a wrong time zero: nothing is 0
+    for mode in ("minimise", "marginalise"):
+        got = residuals(result, evidence, nuisance=mode)
+        for r in got:
+            if r["label"].endswith(".precrash_offset"):
+                assert r["scale_kind"] == "nuisance" and math.isinf(r["scale"])
+                assert (r["scaled"] == 0.0) == (mode == "minimise")
+            else:
+                assert r["scale_kind"] == "std" and 0.0 < r["scale"] < math.inf
+                assert r["scaled"] == pytest.approx(r["residual"] / r["scale"], rel=1e-12)
+        profile = sum((r["residual"] / r["scale"]) ** 2 for r in got)
+        objective = sum(r["scaled"] ** 2 for r in got)
+        assert profile > 1.0
+        if mode == "minimise":
+            assert profile == pytest.approx(objective, rel=1e-12)
+        else:
+            assert objective > profile

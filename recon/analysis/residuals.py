@@ -186,12 +186,19 @@ MAX_TIME_STD = 0.003
 DELTA_V_RESOLUTION = 1.0 / 3.6
 
 
-def _entry(label: str, residual: float, unit: str, scaled: float, met: bool, note: str = "",
-           met_scaled: float = SIGMA_MET) -> dict:
-    """A residual entry of the common fields, with ``note`` (what the comparison found or chose) and
-    ``met_scaled``: the |scaled| within which an entry of this kind is met (2: a standard deviation)."""
+def _entry(label: str, residual: float, unit: str, scale: float, met: bool, note: str = "",
+           met_scaled: float = SIGMA_MET, scaled: float | None = None) -> dict:
+    """A residual entry of the common fields, ``scaled = residual / scale`` with ``scale`` a
+    standard deviation (``scale_kind = "std"``), with ``note`` (what the comparison found or chose)
+    and ``met_scaled``: the |scaled| within which an entry of this kind is met (2: a standard
+    deviation). A nuisance (the pre-crash offset) gives its own ``scaled`` (its cost: 0 when
+    minimised), ``scale`` infinite and ``scale_kind = "nuisance"``: a likelihood read as
+    ``residual / scale`` takes it out by minimising (a profile likelihood), one read from
+    ``scaled`` in the mode the residuals were asked for."""
+    kind = "std" if scaled is None else "nuisance"
+    scaled = residual / scale if scaled is None else scaled
     return {"label": label, "residual": residual, "unit": unit, "scaled": scaled, "met": bool(met), "flag": "",
-            "note": note, "met_scaled": met_scaled}
+            "note": note, "met_scaled": met_scaled, "scale": scale, "scale_kind": kind}
 
 
 def _signed_rms(d: np.ndarray, sign_of: np.ndarray | None = None) -> float:
@@ -263,7 +270,7 @@ def recorder_comparison(result: dict, e: Evidence, nuisance: str = "minimise") -
         if rec.pulse is not None:
             labels += ["pulse", "delta_v_max", "delta_v_max_time"]
         note = "no impact of this vehicle in the run: the recorder has no crash to compare"
-        out["entries"] = [_entry(prefix + k, math.inf, "", math.inf, False, note) for k in labels]
+        out["entries"] = [_entry(prefix + k, math.inf, "", 1.0, False, note) for k in labels]
         return out
     if rec.precrash is not None:
         entries, drawn = _precrash_entries(record, rec, t_c, prefix, nuisance)
@@ -338,15 +345,16 @@ def _precrash_entries(record: dict, rec, t_c: float, prefix: str, nuisance: str)
     first = float(precrash_at(record, [t_c])[0][0])
     note = (f"pre-crash samples {delta:+.3f} s from their nominal times ({how}); the run's recorder reads "
             f"{first:.3f} m/s at first contact, the recorded last sample {speed[-1]:.3f} m/s")
-    entries = [_entry(prefix + "speed", best["speed"], "m/s", best["speed"] / rec.speed_std,
+    entries = [_entry(prefix + "speed", best["speed"], "m/s", rec.speed_std,
                       abs(best["speed"]) <= SIGMA_MET * rec.speed_std)]
     if brake is not None:
-        entries.append(_entry(prefix + "service_brake", best["brake"], "s", best["brake"] / pre.interval,
+        entries.append(_entry(prefix + "service_brake", best["brake"], "s", pre.interval,
                               best["brake"] == 0.0, met_scaled=1.0))
     if steer is not None:
-        entries.append(_entry(prefix + "steering", best["steer"], "deg", best["steer"] / steer_std,
+        entries.append(_entry(prefix + "steering", best["steer"], "deg", steer_std,
                               abs(best["steer"]) <= SIGMA_MET * steer_std))
-    entries.append(_entry(prefix + "precrash_offset", delta, "s", penalty, True, note, met_scaled=math.inf))
+    entries.append(_entry(prefix + "precrash_offset", delta, "s", math.inf, True, note, met_scaled=math.inf,
+                          scaled=penalty))
     drawn = {"time": tau.tolist(), "run_time": (base + delta).tolist(), "offset": delta,
              "recorded_speed": speed.tolist(), "simulated_speed": best["sim_speed"].tolist(),
              "recorded_brake": None if brake is None else brake.tolist(),
@@ -404,9 +412,9 @@ def _pulse_entries(record: dict, rec, t_c: float, prefix: str) -> tuple[list, di
     t_rec, t_sim = _time_of_maximum(tau, size_rec), _time_of_maximum(fine, size_fine)
     dmax = float(np.max(size_sim)) - top
     dt_max = t_sim - t_rec
-    entries = [_entry(prefix + "pulse", rms, "m/s", rms / std, abs(rms) <= SIGMA_MET * std, note),
-               _entry(prefix + "delta_v_max", dmax, "m/s", dmax / std, abs(dmax) <= SIGMA_MET * std),
-               _entry(prefix + "delta_v_max_time", dt_max, "s", dt_max / time_std,
+    entries = [_entry(prefix + "pulse", rms, "m/s", std, abs(rms) <= SIGMA_MET * std, note),
+               _entry(prefix + "delta_v_max", dmax, "m/s", std, abs(dmax) <= SIGMA_MET * std),
+               _entry(prefix + "delta_v_max_time", dt_max, "s", time_std,
                       abs(dt_max) <= SIGMA_MET * time_std)]
     drawn = {"time": tau.tolist(), "recorded_longitudinal": along.tolist(),
              "recorded_lateral": None if across is None else across.tolist(),
