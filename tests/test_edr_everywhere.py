@@ -130,3 +130,25 @@ def test_make_edr_refuses_in_one_line(tmp_path: Path, args: list, line: str) -> 
     assert done.returncode == 2 and done.stdout == ""
     assert done.stderr.startswith(line) and len(done.stderr.strip().splitlines()) == 1, done.stderr
     assert not (tmp_path / "o").exists()  # nothing half-written
+
+
+def test_every_vehicle_of_a_combination_has_a_recorder() -> None:
+    """A vehicle on axles = [...] (a tractor, its semitrailer on the tractor's fifth wheel) reads the
+    mean of all its wheels, named as its axles name them, with the wheels the run started with
+    (a trailer's loads come from the combination: a rebuilt lone WheelSet could not stand on one
+    axle group). Rolling straight at the start, every reading is the CG speed."""
+    import math
+
+    from recon.result.run import simulate
+    from recon.scene import load_scene
+
+    data = simulate(load_scene(ROOT / "scenes" / "truck_trailer_car.toml")).to_dict()
+    for vid, vehicle in data["vehicles"].items():
+        recorder = vehicle["recorder"]
+        axles = vehicle.get("axles")
+        names = ([f"axle{n}_{side}" for n in range(1, len(axles) + 1) for side in ("left", "right")] if axles else
+                 ["front_left", "front_right", "rear_left", "rear_right"])
+        assert recorder["wheels_read"] == names, vid
+        first = recorder["precrash"][0]
+        assert first[1] == pytest.approx(math.hypot(vehicle["initial"]["vx"], vehicle["initial"]["vy"]), abs=1e-8)
+    assert any(len(v["recorder"]["wheels_read"]) == 6 for v in data["vehicles"].values())  # the three-axle trailer

@@ -48,7 +48,8 @@ import numpy as np
 __all__ = ["WHEELS_READ", "PULSE_BEFORE", "PULSE_AFTER", "PULSE_STEP", "END_OF_EVENT_WINDOW", "END_OF_EVENT_DELTA_V",
            "recorder_record", "precrash_at", "module_delta_v", "end_of_event", "PRECRASH_COLUMNS", "PULSE_COLUMNS"]
 
-#: the wheels whose mean speed the module records (all four, WHEELS order)
+#: the wheels whose mean speed a car's module records (all four, WHEELS order); a vehicle on
+#: ``axles = [...]`` reads all of its wheels the same way (``axleN_left``, ``axleN_right``)
 WHEELS_READ = ("front_left", "front_right", "rear_left", "rear_right")
 #: [s] the crash-pulse record runs from this long before the vehicle's first contact (a recorder's
 #: time zero up to 0.05 s early) ...
@@ -86,11 +87,11 @@ def recorder_record(spec, wheels, rows: Sequence[Sequence[float]], impacts: Sequ
     if wheels is None:
         speed, brake, steer = np.abs(np.cos(angle) * vx + np.sin(angle) * vy), np.zeros_like(t), np.zeros_like(t)
     else:
-        speed = wheel_speeds(wheels, angle, vx, vy, w, t).mean(axis=1)  # WHEELS_READ: all four
+        speed = wheel_speeds(wheels, angle, vx, vy, w, t).mean(axis=1)  # every wheel: WHEELS_READ on a car
         brake = braking_in_force(wheels, t)
         steer = np.degrees(driver_inputs(wheels, t)[0])
     precrash = np.column_stack((t, speed, brake, steer)).round(DECIMALS).tolist()
-    out = {"wheels_read": list(WHEELS_READ) if wheels is not None else [],
+    out = {"wheels_read": list(wheels.names) if wheels is not None else [],  # WHEELS_READ on a car
            "first_contact": None if first is None else first.t_start,
            "precrash_columns": list(PRECRASH_COLUMNS), "precrash": precrash,
            "pulse_columns": list(PULSE_COLUMNS), "pulse": []}

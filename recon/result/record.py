@@ -14,11 +14,14 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-__all__ = ["Result", "VehicleResult", "ImpactResult", "SCHEMA", "TRAJECTORY_COLUMNS", "load_result", "plain_json", "trajectories_csv",
-           "has_recorder_evidence"]
+__all__ = ["Result", "VehicleResult", "ImpactResult", "SCHEMA", "TRAJECTORY_COLUMNS", "HITCH_COLUMNS", "load_result",
+           "plain_json", "trajectories_csv", "has_recorder_evidence"]
 
 SCHEMA = "recon.result/1"
 TRAJECTORY_COLUMNS = ("t", "x", "y", "heading_deg", "vx", "vy", "yaw_rate_deg_s")
+#: a coupling's samples: the articulation (towing heading minus towed, deg) and the force of the
+#: towing vehicle on the towed one at the pin, in the towing vehicle's axes (x forward) [N]
+HITCH_COLUMNS = ("t", "articulation_deg", "force_x", "force_y")
 
 
 @dataclass
@@ -35,6 +38,8 @@ class VehicleResult:
     pre_impact: dict | None = None  #: the solved pre-impact phase (recon.simulation.pre_impact.pre_impact_record)
     inputs: dict | None = None  #: the scene's values and their sources (recon.scene.provenance.vehicle_inputs)
     recorder: dict | None = None  #: what its event data recorder would have sensed (recon.result.edr.recorder_record)
+    #: [{x, track, steered, dual}] body axes, front to back: a vehicle with axles = [...] or in a combination
+    axles: list | None = None
 
     def to_dict(self) -> dict:
         """JSON-ready dict."""
@@ -49,6 +54,8 @@ class VehicleResult:
             out["inputs"] = self.inputs
         if self.recorder is not None:
             out["recorder"] = self.recorder
+        if self.axles is not None:
+            out["axles"] = self.axles
         return out
 
 
@@ -107,6 +114,9 @@ class Result:
     warnings: list = field(default_factory=list)
     obstacles: dict = field(default_factory=dict)  #: {ID: {kind, stiffness, outline, outline_final}} global frame
     road: dict = field(default_factory=dict)  #: {mu, gravity, zones: [{polygon, mu, name}]}
+    #: per coupling of a combination (recon.simulation.engine.hitches): {towing, towed, at, kingpin,
+    #: articulation_limit_deg, release_force, columns, samples, peaks, broke, t_break}
+    hitches: list = field(default_factory=list)
     #: per [[engaged]] pair, its weld: {vehicles, release_force, formed, t_formed, broken, t_broken, ...}
     engaged: list = field(default_factory=list)
 
@@ -122,6 +132,7 @@ class Result:
             "obstacles": self.obstacles,
             "road": self.road,
             "impacts": [i.to_dict() for i in self.impacts],
+            "hitches": list(self.hitches),
             "engaged": list(self.engaged),
             "warnings": list(self.warnings),
         }

@@ -16,7 +16,7 @@ import shapely
 
 from recon.result.edr import recorder_record
 from recon.result.impact_report import Body, impact_report
-from recon.result.record import ImpactResult, Result, VehicleResult
+from recon.result.record import HITCH_COLUMNS, ImpactResult, Result, VehicleResult
 from recon.result.residual_crush import rebounds
 from recon.result.run_warnings import run_warnings
 from recon.scene.model import Scene
@@ -98,7 +98,8 @@ def result_of(run: Run) -> Result:
             pre_impact=pre_impact_record(plan.vehicles[spec.id]) if plan and spec.id in plan.vehicles else None,
             inputs=vehicle_inputs(scene.vehicle(spec.id),
                                   placed=scene.placement is not None and scene.placement.striking == spec.id),
-            recorder=_recorder(spec, tires.get(spec.id), rows[k], world.finished, scene.road.gravity),
+            recorder=recorder_record(spec, world.start_wheels.get(k), rows[k], world.finished),
+            axles=_axles(spec, world),
         )
     impacts = [_impact_result(i, world, scene.road.gravity, regained.get(id(i), {}))
                for i in sorted(world.finished, key=lambda i: (i.t_start, i.pair))]
@@ -141,8 +142,30 @@ def result_of(run: Run) -> Result:
         vehicles=vehicles,
         impacts=impacts,
         warnings=warnings,
+        hitches=[_hitch_result(c) for c in world.couplings.couplings],
         engaged=world.welds.records(),
     )
+
+
+def _axles(spec: Any, world: World) -> list | None:
+    """``[{x, track, steered, dual}]`` of a vehicle with ``axles = [...]`` or in a combination (what
+    the pictures draw of it), None for others."""
+    chassis = spec.chassis
+    if chassis is None or not (chassis.axles or spec.id in world.combination):
+        return None
+    return [{"x": a.x, "track": a.track, "steered": a.steered, "dual": a.dual} for a in chassis.axle_list()]
+
+
+def _hitch_result(c: Any) -> dict:
+    """One coupling's record (:data:`recon.result.record.HITCH_COLUMNS`): what result.json's
+    ``hitches`` holds."""
+    h = c.hitch
+    return {"towing": c.tower_id, "towed": c.towed_id, "at": list(h.at), "kingpin": list(h.kingpin),
+            "articulation_limit_deg": h.articulation_limit_deg, "release_force": h.release_force,
+            "columns": list(HITCH_COLUMNS), "samples": c.samples,
+            "peak_articulation_deg": c.peak_articulation[0], "t_peak_articulation": c.peak_articulation[1],
+            "peak_force": c.peak_force[0], "t_peak_force": c.peak_force[1],
+            "broke": c.broken, "t_break": c.t_break if c.broken else None}
 
 
 def _impact_result(i: ActiveImpact, world: World, gravity: float, regained: dict) -> ImpactResult:
@@ -170,14 +193,6 @@ def _impact_result(i: ActiveImpact, world: World, gravity: float, regained: dict
         normal_force_max=i.normal_force_max, t_separation=i.t_separation,
         frames=_frames(i.frames.items()), engaged=i.engaged, **report,
     )
-
-
-def _recorder(spec, tire, rows: list, impacts: list, gravity: float) -> dict:  # type: ignore[no-untyped-def]
-    """``vehicles.ID.recorder`` (:func:`recon.result.edr.recorder_record`), with the wheels as the run started them."""
-    from recon.simulation.vehicle.model import WheelSet
-
-    wheels = None if spec.chassis is None else WheelSet.build(spec.chassis, spec.mass, spec.yaw_inertia, gravity, tire)
-    return recorder_record(spec, wheels, rows, impacts)
 
 
 def _area_stiffness(state: object, role: str, stiffness: object) -> float:

@@ -227,13 +227,14 @@ def _placed(hull: np.ndarray, n: int, angle: float, x: float, y: float, out: np.
 @jit
 def near_contact(state: np.ndarray, rows: np.ndarray, radii: np.ndarray, hulls: np.ndarray, hull_counts: np.ndarray,
                  outlines: np.ndarray, counts: np.ndarray, triangles: np.ndarray, tri_circles: np.ndarray,
-                 horizon: float, margin: float, partner: np.ndarray) -> bool:
+                 horizon: float, margin: float, groups: np.ndarray, partner: np.ndarray) -> bool:
     """Whether any two vehicles, or a moving vehicle and an obstacle, could touch within
     ``horizon`` [s] (or already do), by the bound of the module docstring: the bounding circles,
     then the hulls, then the outlines themselves (``outlines[k, :counts[k]]``, body axes), each
-    test only for the pairs the one before could not rule out. ``partner[i]`` is the vehicle
-    welded to vehicle i (-1: none; an engaged pair, recon.simulation.engine.welds): that pair
-    touches for good and is skipped."""
+    test only for the pairs the one before could not rule out. Two vehicles of one combination
+    (``groups[k]``, the same nonzero number: a tractor and its semitrailer) never touch.
+    ``partner[i]`` is the vehicle welded to vehicle i (-1: none; an engaged pair,
+    recon.simulation.engine.welds): that pair touches for good and is skipped."""
     n = rows.shape[0]
     m = max(hulls.shape[1], outlines.shape[1])
     hull_a = np.empty((m, 2))
@@ -249,7 +250,7 @@ def near_contact(state: np.ndarray, rows: np.ndarray, radii: np.ndarray, hulls: 
         hull_placed = False
         ring_placed = False
         for j in range(i + 1, n):
-            if partner[i] == j:
+            if partner[i] == j or (groups[i] != 0 and groups[i] == groups[j]):
                 continue
             rj = rows[j]
             dvx, dvy = vxi - state[rj, 3], vyi - state[rj, 4]
