@@ -295,7 +295,7 @@ MUTANTS: tuple[Mutant, ...] = (
        ('impact["impact_point_path"][0] if', 'impact["impact_point_path"][-1] if')),
     # --- more of the vehicle and the impact ------------------------------------------------------
     _m("M73", VEHICLE, "a wheel's lateral share of the effective mass with the wrong lever arm (the no-reversal limit)",
-       ("mass_lat=tuple(0.25 / (1.0 / mass + px * px / yaw_inertia)", "mass_lat=tuple(0.25 / (1.0 / mass + py * py / yaw_inertia)")),
+       ("mass_lat=tuple(share / (1.0 / mass + px * px / yaw_inertia)", "mass_lat=tuple(share / (1.0 / mass + py * py / yaw_inertia)")),
     _m("M74", VEHICLE, "lateral load transfer on the rear axle to the inner wheel",
        ("max(rl - axle - rear, 0.0), max(rr - axle + rear, 0.0))", "max(rl - axle + rear, 0.0), max(rr - axle - rear, 0.0))")),
     _m("M75", VEHICLE, "the rear wheels steered instead of the front ones",
