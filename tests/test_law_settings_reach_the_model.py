@@ -36,13 +36,13 @@ def test_the_rigid_model_built_from_a_scene_has_its_settings():
 @pytest.mark.parametrize("points", [3, 41])
 def test_every_crush_split_of_a_run_uses_the_scenes_interface_points(points, monkeypatch):
     seen = []
-    split = crush.split_crushed_region
+    split = crush.crush_step  # every step's split, point, plane and cuts
 
-    def spy(rings, outline_a, outline_b, share_1, n_points, *args, **kwargs):
+    def spy(points, starts, outline_1, outline_2_in_1, outline_2, to_2, share_1, n_points, *args, **kwargs):
         seen.append(n_points)
-        return split(rings, outline_a, outline_b, share_1, n_points, *args, **kwargs)
+        return split(points, starts, outline_1, outline_2_in_1, outline_2, to_2, share_1, n_points, *args, **kwargs)
 
-    monkeypatch.setattr(crush, "split_crushed_region", spy)
+    monkeypatch.setattr(crush, "crush_step", spy)
     impact = recon.simulate(paper_scene(interface_points=points, dt=0.005), stop_after_impact=True).impacts[0]
     assert len(seen) == impact.steps > 10
     assert set(seen) == {points}

@@ -19,6 +19,7 @@ __all__ = [
     "rotation",
     "to_world",
     "to_body",
+    "relative_pose",
     "relative_transform",
     "as_outline",
     "outline_polygon",
@@ -45,20 +46,25 @@ def to_body(points: np.ndarray, position: Sequence[float], angle: float) -> np.n
     return (np.asarray(points, dtype=float) - np.asarray(position, dtype=float)) @ rotation(angle)
 
 
+def relative_pose(pose_a: tuple, pose_b: tuple) -> tuple[float, float, float, float]:
+    """``(cos, sin, tx, ty)`` of the rigid motion that takes body B's axes to body A's
+    (``recon.geometry.kernels.rigid_transform``'s arguments). ``pose = ((x, y), angle)``."""
+    (pa, ta), (pb, tb) = pose_a, pose_b
+    dx, dy = float(pb[0]) - float(pa[0]), float(pb[1]) - float(pa[1])
+    ca, sa = math.cos(ta), math.sin(ta)
+    dtheta = tb - ta
+    return math.cos(dtheta), math.sin(dtheta), ca * dx + sa * dy, -sa * dx + ca * dy
+
+
 def relative_transform(points_b: np.ndarray, pose_a: tuple, pose_b: tuple) -> np.ndarray:
     """Body-axes points of body B expressed in the body axes of body A.
 
     ``pose = ((x, y), angle)`` for each body.
     """
     global _rigid_transform
-    (pa, ta), (pb, tb) = pose_a, pose_b
-    dx, dy = float(pb[0]) - float(pa[0]), float(pb[1]) - float(pa[1])
-    ca, sa = math.cos(ta), math.sin(ta)
-    dtheta = tb - ta
     if _rigid_transform is None:  # compiled: loaded on first use, not with a scene
         from recon.geometry.kernels import rigid_transform as _rigid_transform
-    return _rigid_transform(np.ascontiguousarray(points_b, dtype=np.float64), math.cos(dtheta), math.sin(dtheta),
-                            ca * dx + sa * dy, -sa * dx + ca * dy)
+    return _rigid_transform(np.ascontiguousarray(points_b, dtype=np.float64), *relative_pose(pose_a, pose_b))
 
 
 _rigid_transform = None

@@ -28,13 +28,15 @@ def _entry_points() -> tuple:
 def _impact_entry_points() -> tuple:
     """The kernels every incremental impact step and every engine step call from Python."""
     from recon.geometry import kernels as gk
+    from recon.geometry import overlap_kernels as ok
     from recon.simulation.engine import proximity as pk
     from recon.simulation.impact import crush_kernels as ck
     from recon.simulation.vehicle import kernels as vk
 
-    return (ck.split_ring, ck.splice, ck.simplify_kept, ck.impact_plane_angle, ck.impact_point, ck.boundary_chains,
-            gk.is_clear_ring, gk.ring_signed_area, gk.rigid_transform, gk.clean_ring, vk.tire_phase, vk.all_finite,
-            vk.rest_candidates, pk.near_contact, pk.pack_outline, pk.outlines_apart)
+    return (ok.overlap, ck.crush_step, ck.split_ring, ck.splice, ck.simplify_kept, ck.impact_plane_angle,
+            ck.impact_point, ck.boundary_chains, gk.is_clear_ring, gk.ring_signed_area, gk.rigid_transform,
+            gk.clean_ring, vk.tire_phase, vk.all_finite, vk.rest_candidates, pk.near_contact, pk.pack_outline,
+            pk.outlines_apart)
 
 
 def uncached_kernels(impact_only: bool = False) -> list[str]:
@@ -65,11 +67,14 @@ def load_kernels() -> None:
     import numpy as np
 
     from recon.geometry import kernels as gk
+    from recon.geometry import overlap_kernels as ok
     from recon.simulation.impact import crush
 
     a = np.array([[0.0, 0.0], [2.0, 0.0], [2.0, 2.0], [0.0, 2.0]])
     b = a + np.array([1.5, 0.5])
     ring = np.array([[1.5, 0.5], [2.0, 0.5], [2.0, 2.0], [1.5, 2.0]])  # their overlap
+    _, points, starts = ok.overlap(a, b + 1e-3, 1e-7, 1e-9, 0.0, 0.0)
+    crush.crush_step(points, starts, a, b, b, (1.0, 0.0, 0.0, 0.0), 0.5, 16, 0.1, 1.0, True, True, 4.0, 4.0, 1e-9, 64)
     split = crush.split_crushed_region([ring], a, b, 0.5, 16)
     crush.boundary_chains(ring, a, b)
     crush.has_shared_edges(ring, a, b)

@@ -24,6 +24,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 
@@ -44,6 +45,8 @@ __all__ = [
     "simplify_kept",
     "CrushSplit",
     "split_crushed_region",
+    "CrushStep",
+    "crush_step",
 ]
 
 
@@ -416,3 +419,59 @@ def split_crushed_region(
     c1 = np.array([m1[0] / a1, m1[1] / a1]) if a1 > 0.0 else np.mean(flat1, axis=0)
     c2 = np.array([m2[0] / a2, m2[1] / a2]) if a2 > 0.0 else np.mean(flat2, axis=0)
     return CrushSplit(a1 + a2, a1, a2, interfaces, c1, c2, reg1, reg2, tolerances)
+
+
+class CrushStep(NamedTuple):
+    """One step's crush geometry (:func:`crush_step`), in A's body axes."""
+
+    area: float  #: [m^2] total crushed area of the step, Delta S_i
+    area_1: float  #: [m^2] vehicle 1's part, Delta S_1i
+    area_2: float  #: [m^2] vehicle 2's part, Delta S_2i
+    centroid_1x: float  #: [m] centroid of vehicle 1's crushed part
+    centroid_1y: float
+    centroid_2x: float  #: [m] centroid of vehicle 2's crushed part
+    centroid_2y: float
+    interface_points: np.ndarray  #: every overlap polygon's interface (P to Q), packed
+    interface_starts: np.ndarray  #: interface ``i`` is ``interface_points[starts[i]:starts[i + 1]]``
+    plane: float  #: [rad] the impact plane alpha_c, Eq. (11)
+    point_x: float  #: [m] the impact point, section 2.4
+    point_y: float
+    status_1: int  #: what became of outline 1: ``crush_kernels.CUT``, ``REPAIR`` or ``UNCUT``
+    outline_1: np.ndarray  #: outline 1 cut (CUT), spliced but failing its checks (REPAIR), or as it was
+    outline_area_1: float  #: [m^2] signed area of ``outline_1``
+    status_2: int
+    outline_2: np.ndarray  #: outline 2, in its own body axes
+    outline_area_2: float
+
+    def interfaces(self) -> list[np.ndarray]:
+        """The interfaces as a list (views)."""
+        p, s = self.interface_points, self.interface_starts
+        return [p[s[i]:s[i + 1]] for i in range(len(s) - 1)]
+
+
+def crush_step(points: np.ndarray, starts: np.ndarray, outline_1: np.ndarray, outline_2_in_1: np.ndarray,
+               outline_2: np.ndarray, to_2: tuple[float, float, float, float], share_1: float, n_points: int,
+               relative_tolerance: float, kept_tolerance: float, cut_1: bool, cut_2: bool, area_1: float,
+               area_2: float, clearance: float, max_vertices: int) -> CrushStep:
+    """One step of sections 2.3-2.4 end to end, compiled: the split, the impact point and plane,
+    and each vehicle's crushed part cut off its outline.
+
+    The overlap rings are ``points[starts[i]:starts[i + 1]]`` in vehicle 1's body axes, where
+    ``outline_2_in_1`` is vehicle 2's outline; ``to_2 = (cos, sin, tx, ty)`` takes those axes to
+    vehicle 2's own (:func:`recon.geometry.kernels.rigid_transform`). It is, to the bit,
+    :func:`split_crushed_region` (thinned at ``relative_tolerance`` of each polygon's crush
+    thickness), :func:`impact_plane_angle` and :func:`impact_point` of its interfaces, then per
+    vehicle (``cut_1`` / ``cut_2``: a rigid side is not cut) :func:`splice_outline` along each
+    interface, accepted if the result is a ring clear by ``clearance`` that lost exactly that
+    vehicle's part of ``area_1`` / ``area_2`` (the outlines' signed areas), its kept boundary
+    thinned by :func:`simplify_kept` at ``kept_tolerance`` times the thinnest crush (at least
+    :data:`MIN_KEPT_TOLERANCE`) and at most ``max_vertices`` vertices (smallest ears clipped), each
+    where the outline stays clear. An outline whose splice fails its checks comes back with the
+    status ``REPAIR`` (the caller cuts it another way).
+    """
+    c, s, tx, ty = to_2
+    return CrushStep._make(kernels.crush_step(
+        _ring(points), starts, _ring(outline_1), _ring(outline_2_in_1), _ring(outline_2), float(c), float(s),
+        float(tx), float(ty), float(share_1), _even_params(n_points), float(relative_tolerance),
+        MIN_INTERFACE_TOLERANCE, float(kept_tolerance), MIN_KEPT_TOLERANCE, bool(cut_1), bool(cut_2),
+        float(area_1), float(area_2), float(clearance), int(max_vertices)))

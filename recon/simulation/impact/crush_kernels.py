@@ -14,9 +14,11 @@ import numpy as np
 
 from recon.geometry.kernels import (
     chain_and_back,
+    clip_ears,
     count_true,
     douglas_peucker_keep,
     exact_sum,
+    is_clear_ring,
     jit,
     line_centroid,
     line_signed_area_sum,
@@ -26,6 +28,7 @@ from recon.geometry.kernels import (
     ring_signed_area,
     rows_at,
     rows_where,
+    rigid_transform,
     stacked,
 )
 
@@ -612,3 +615,116 @@ def impact_point(points: np.ndarray, starts: np.ndarray, c1x: float, c1y: float,
         if dist < best:
             best_x, best_y, best = points[j, 0], points[j, 1], dist
     return best_x, best_y
+
+
+#: what :func:`crush_step` did to an outline
+CUT, REPAIR, UNCUT = 0, 1, 2
+
+
+@jit
+def crush_step(points: np.ndarray, starts: np.ndarray, outline_a: np.ndarray, b_in_a: np.ndarray,
+               outline_b: np.ndarray, c_ab: float, s_ab: float, tx_ab: float, ty_ab: float, share_1: float,
+               even: np.ndarray, relative_tolerance: float, min_tolerance: float, kept_tolerance: float,
+               min_kept_tolerance: float, cut_a: bool, cut_b: bool, area_a: float, area_b: float,
+               clearance: float, max_vertices: int):
+    """One step's crush geometry end to end, in A's body axes: ``crush.crush_step`` (which see).
+
+    The overlap rings are ``points[starts[i]:starts[i + 1]]``; ``(c_ab, s_ab, tx_ab, ty_ab)``
+    takes A's body axes to B's (``rigid_transform``). Returns ``(area, area_1, area_2, c1x, c1y,
+    c2x, c2y, interface points, interface starts, plane, point x, point y, status A, outline A,
+    area of outline A, status B, outline B, area of outline B)``, a status :data:`CUT` (the
+    outline cut, thinned and capped), :data:`REPAIR` (the splice failed its checks: the caller
+    cuts with shapely) or :data:`UNCUT` (a rigid side: its own outline back).
+    """
+    n_rings = starts.shape[0] - 1
+    n_even = even.shape[0]
+    cap = 2 * points.shape[0] + n_rings * (2 * n_even + 4)
+    inter_pts = np.empty((cap, 2))
+    inter_starts = np.zeros(n_rings + 1, dtype=np.int64)
+    a1 = a2 = 0.0
+    m1x = m1y = m2x = m2y = 0.0  # area moments of the crushed parts
+    f1x = f1y = f2x = f2y = 0.0  # sums of the per-ring centroids (a part without area)
+    thinnest = math.inf
+    n = 0
+    for q in range(n_rings):
+        ring = points[starts[q]:starts[q + 1]]
+        inter, _, _, s1, s2, c1x, c1y, c2x, c2y, thickness = split_ring(
+            ring, outline_a, b_in_a, share_1, even, relative_tolerance, min_tolerance)
+        m = inter.shape[0]
+        if n + m > cap:  # (cannot happen: an interface has at most one point per transverse line)
+            grown = np.empty((2 * (n + m), 2))
+            for r in range(n):
+                grown[r, 0], grown[r, 1] = inter_pts[r, 0], inter_pts[r, 1]
+            inter_pts = grown
+            cap = 2 * (n + m)
+        for r in range(m):
+            inter_pts[n + r, 0], inter_pts[n + r, 1] = inter[r, 0], inter[r, 1]
+        n += m
+        inter_starts[q + 1] = n
+        thinnest = min(thinnest, thickness)
+        m1x += s1 * c1x
+        m1y += s1 * c1y
+        m2x += s2 * c2x
+        m2y += s2 * c2y
+        a1 += s1
+        a2 += s2
+        f1x += c1x
+        f1y += c1y
+        f2x += c2x
+        f2y += c2y
+    # a part with no area anywhere (a rigid body's) takes the mean of its per-ring centroids
+    if a1 > 0.0:
+        c1x, c1y = m1x / a1, m1y / a1
+    else:
+        c1x, c1y = f1x / n_rings, f1y / n_rings
+    if a2 > 0.0:
+        c2x, c2y = m2x / a2, m2y / a2
+    else:
+        c2x, c2y = f2x / n_rings, f2y / n_rings
+    inter_pts = inter_pts[:n]
+    plane = impact_plane_angle(inter_pts, inter_starts)
+    px, py = impact_point(inter_pts, inter_starts, c1x, c1y, c2x, c2y)
+    # cut each vehicle's part off its outline: A keeps its boundary from Q round to P, B from P to Q
+    new_a, new_b = outline_a, outline_b
+    kept_a = kept_b = 0
+    for q in range(n_rings):
+        inter = inter_pts[inter_starts[q]:inter_starts[q + 1]]
+        m = inter.shape[0]
+        if cut_a:
+            new_a, kept_a = splice(new_a, inter[m - 1], inter[0], inter)
+        if cut_b:
+            inter_b = rigid_transform(inter, c_ab, s_ab, tx_ab, ty_ab)
+            back = np.empty((m, 2))
+            for r in range(m):
+                back[r, 0], back[r, 1] = inter_b[m - 1 - r, 0], inter_b[m - 1 - r, 1]
+            new_b, kept_b = splice(new_b, inter_b[0], inter_b[m - 1], back)
+    tol = max(kept_tolerance * thinnest, min_kept_tolerance)
+    status_a = status_b = UNCUT
+    out_a, out_b = outline_a, outline_b
+    if cut_a:
+        status_a, out_a = _checked_cut(new_a, kept_a, tol, area_a, a1, clearance, max_vertices)
+    if cut_b:
+        status_b, out_b = _checked_cut(new_b, kept_b, tol, area_b, a2, clearance, max_vertices)
+    return (a1 + a2, a1, a2, c1x, c1y, c2x, c2y, inter_pts, inter_starts, plane, px, py,
+            status_a, out_a, ring_signed_area(out_a), status_b, out_b, ring_signed_area(out_b))
+
+
+@jit
+def _checked_cut(new: np.ndarray, n_kept: int, tol: float, old_area: float, crushed: float, clearance: float,
+                 max_vertices: int) -> tuple[int, np.ndarray]:
+    """The spliced outline if it is a simple ring (by ``clearance``) that lost exactly ``crushed``
+    of ``old_area``, its kept boundary thinned (``simplify_kept`` at ``tol``) where it stays
+    simple, at most ``max_vertices`` vertices (its smallest ears clipped, where that stays
+    simple): ``(CUT, ring)``; else ``(REPAIR, new)``."""
+    expect = abs(old_area) - crushed
+    if new.shape[0] >= 3 and is_clear_ring(new, clearance) \
+            and abs(abs(ring_signed_area(new)) - expect) <= 1e-9 + 1e-6 * crushed:
+        simple = simplify_kept(new, n_kept, tol)
+        if 3 <= simple.shape[0] < new.shape[0] and is_clear_ring(simple, clearance):
+            new = simple
+        if new.shape[0] > max_vertices:
+            capped = clip_ears(new, max_vertices, clearance)
+            if is_clear_ring(capped, clearance):
+                new = capped
+        return CUT, new
+    return REPAIR, new

@@ -30,12 +30,13 @@ import shapely
 from shapely.geometry.polygon import orient
 
 from recon.geometry.kernels import clean_ring, clip_ears, is_clear_ring, ring_signed_area
-from recon.geometry.outline import as_outline, outline_polygon, polygonal_parts, rotation
+from recon.geometry.outline import as_outline, outline_polygon, polygonal_parts, relative_pose, rotation
 from recon.impact import ImpactStep, Participant
 from recon.scene.model import RestitutionLaw
 from recon.simulation.impact import crash3, crush
+from recon.simulation.impact import crush_kernels as kernels
 from recon.simulation.impact import restitution as unloading
-from recon.simulation.impact.contact import DEGENERATE_SINE, a_to_b, a_to_world, overlap_rings
+from recon.simulation.impact.contact import DEGENERATE_SINE, a_to_b, a_to_world, overlap_in_a, rings_of
 
 __all__ = ["IncrementalImpact", "IncrementalState"]
 
@@ -84,15 +85,19 @@ class IncrementalState:
 
 
 class _Shape:
-    """An outline (body axes) with its shoelace area and, once built, its shapely polygon."""
+    """An outline (body axes) with its shoelace area, a clearance it is known to have
+    (``is_clear_ring``; 0 if none is known) and, once built, its shapely polygon."""
 
-    __slots__ = ("outline", "key", "area", "polygon")
+    __slots__ = ("outline", "key", "area", "polygon", "clearance")
 
-    def __init__(self, outline: np.ndarray) -> None:
+    def __init__(self, outline: np.ndarray, area: float | None = None, clearance: float = 0.0) -> None:
         self.outline = outline
         self.key = outline.tobytes()  # the cache holds only while the array is unchanged
-        self.area = ring_signed_area(np.ascontiguousarray(outline, dtype=np.float64))
+        if area is None:
+            area = ring_signed_area(np.ascontiguousarray(outline, dtype=np.float64))
+        self.area = area
         self.polygon: shapely.Polygon | None = None
+        self.clearance = clearance
 
     def get_polygon(self) -> shapely.Polygon:
         if self.polygon is None:
@@ -155,19 +160,26 @@ class IncrementalImpact:
         """One time step of procedure 2.6."""
         shape_a = _outline_shape(state, "a", a.outline)
         shape_b = _outline_shape(state, "b", b.outline)
-        b_in_a, rings = overlap_rings(a, b, shape_a.get_polygon())
-        if not rings:  # Eq. (10): no new crushed area -> the impact ends
+        b_in_a, points, starts = overlap_in_a(a, b, shape_a.clearance, shape_b.clearance, shape_a.get_polygon)
+        if len(starts) == 1:  # Eq. (10): no new crushed area -> the impact ends
             if state.phase == UNLOADING:
                 return self._unloading_step(state, a, b, dt)
             return ImpactStep(contact=False, finished=True, impulse=np.zeros(2))
+        rings = None
         if not state.face_names and (state.faces is not None or unloading.is_elastic(self.restitution)):
+            rings = rings_of(points, starts)
             self._choose_faces(state, a, b, rings)
         if state.faces is None:  # the paper's single k per vehicle, Eqs. (6)-(9)
             share_a = crush.crush_share(a.stiffness, b.stiffness)
         else:
+            rings = rings_of(points, starts) if rings is None else rings
             share_a = self._crash3_share(state, a, b, rings, b_in_a)
-        split = crush.split_crushed_region(rings, a.outline, b_in_a, share_a, self.interface_points,
-                                           self.interface_tolerance)
+        # the split (Eq. 9), the impact point and plane (section 2.4, Eq. 11) and the cuts, compiled;
+        # a rigid B (an obstacle without stiffness) keeps its outline, and so does a rigid A
+        split = crush.crush_step(points, starts, a.outline, b_in_a, b.outline, relative_pose(b.pose, a.pose),
+                                 share_a, self.interface_points, self.interface_tolerance, self.kept_tolerance,
+                                 share_a > 0.0, share_a < 1.0, shape_a.area, shape_b.area,
+                                 OUTLINE_CLEARANCE, MAX_OUTLINE_VERTICES)
         state.total_crushed_area += split.area
         state.crushed_area_a += split.area_1
         state.crushed_area_b += split.area_2
@@ -180,9 +192,9 @@ class IncrementalImpact:
                                                   state.faces["b"])
 
         rot_a = rotation(a.angle).T  # A's body axes -> global, as a_to_world
-        plane_a = crush.impact_plane_angle(split.interfaces)  # Eq. (11), A's body axes
+        plane_a = split.plane  # Eq. (11), A's body axes
         plane = plane_a + a.angle
-        point_a = crush.impact_point(split.interfaces, split.centroid_1, split.centroid_2)
+        point_a = np.array((split.point_x, split.point_y))  # section 2.4
         point = (point_a[None, :] @ rot_a + a.position)[0]
         cos_p, sin_p = math.cos(plane), math.sin(plane)
         t = np.array([cos_p, sin_p])
@@ -200,15 +212,15 @@ class IncrementalImpact:
             j_t, j_n, compressing = self._restitution(state, float(g @ t), g_n, w_tt, w_tn, w_nn, j_t, j_n,
                                                       compressing, normal_force, dt)
 
-        # a rigid B (an obstacle without stiffness) keeps its outline, and so does a rigid A
-        outline_a, outline_b = self._cut(state, a, b, split, shape_a, shape_b, share_a > 0.0, share_a < 1.0)
         # the crush each vehicle reports is the area its outline lost: Eq. (9)'s split plus what
         # thinning the outline moved (so that crushed_area always matches outline_final)
-        new_a = shape_a if outline_a is a.outline else _Shape(outline_a)
-        new_b = shape_b if outline_b is b.outline else _Shape(outline_b)
+        new_a, new_b = shape_a, shape_b
+        if split.status_1 != kernels.UNCUT or split.status_2 != kernels.UNCUT:
+            new_a, new_b = self._cut_shapes(state, a, b, split, shape_a, shape_b, points, starts, b_in_a, share_a)
         state.shapes["a"], state.shapes["b"] = new_a, new_b
         lost_a = abs(shape_a.area) - abs(new_a.area)
         lost_b = abs(shape_b.area) - abs(new_b.area)
+        p, s = split.interface_points, split.interface_starts
         return ImpactStep(
             contact=True,
             finished=False,
@@ -218,12 +230,41 @@ class IncrementalImpact:
             normal_force=normal_force,
             crushed_area_a=lost_a,
             crushed_area_b=lost_b,
-            outline_a=outline_a,
-            outline_b=outline_b,
+            outline_a=new_a.outline,
+            outline_b=new_b.outline,
             approach_speed=g_n,
-            interfaces=tuple(np.asarray(i, dtype=float) @ rot_a + a.position for i in split.interfaces),
+            interfaces=tuple(p[s[i]:s[i + 1]] @ rot_a + a.position for i in range(len(s) - 1)),
             compressing=compressing,
         )
+
+    def _cut_shapes(self, state: IncrementalState, a: Participant, b: Participant, split: crush.CrushStep,
+                    shape_a: _Shape, shape_b: _Shape, points: np.ndarray, starts: np.ndarray, b_in_a: np.ndarray,
+                    share_a: float) -> tuple[_Shape, _Shape]:
+        """The outlines ``crush_step`` cut, as shapes; an outline whose splice failed its checks is
+        cut by shapely instead (:meth:`_repaired`)."""
+        regions = None
+
+        def crushed_parts() -> crush.CrushSplit:  # the crushed regions, for the repair only
+            nonlocal regions
+            if regions is None:
+                regions = crush.split_crushed_region(rings_of(points, starts), a.outline, b_in_a, share_a,
+                                                     self.interface_points, self.interface_tolerance)
+            return regions
+
+        out = []
+        for status, outline, area, old, crushed, p, parts in (
+                (split.status_1, split.outline_1, split.outline_area_1, shape_a, split.area_1, a,
+                 lambda: crushed_parts().regions_1),
+                (split.status_2, split.outline_2, split.outline_area_2, shape_b, split.area_2, b,
+                 lambda: [a_to_b(r, a, b) for r in crushed_parts().regions_2])):
+            if status == kernels.CUT:
+                out.append(_Shape(outline, area, OUTLINE_CLEARANCE))
+            elif status == kernels.UNCUT:
+                out.append(old)
+            else:
+                repaired = self._repaired(old, parts, crushed, state, p.id)
+                out.append(old if repaired is old.outline else _Shape(repaired, clearance=OUTLINE_CLEARANCE))
+        return out[0], out[1]
 
     def _crash3_share(self, state: IncrementalState, a: Participant, b: Participant, rings: list,
                       b_in_a: np.ndarray) -> float:
@@ -343,47 +384,13 @@ class IncrementalImpact:
         return ImpactStep(contact=True, finished=False, impulse=j_t * t + j_n * n, point=point, plane_angle=plane,
                           normal_force=j_n / dt, approach_speed=g_n, compressing=True)
 
-    def _cut(self, state: IncrementalState, a: Participant, b: Participant, split: crush.CrushSplit,
-             shape_a: _Shape, shape_b: _Shape, cut_a: bool = True, cut_b: bool = True,
-             ) -> tuple[np.ndarray, np.ndarray]:
-        """Cut each vehicle's crushed part off its outline (body axes); ``cut_a``/``cut_b`` false
-        leaves that outline as it is (a rigid body).
-
-        Returns the new outlines of A and B (the given arrays where nothing was cut).
-        """
-        new_a, new_b = a.outline, b.outline
-        kept_a = kept_b = 0
-        for inter in split.interfaces:
-            if cut_a:
-                new_a, kept_a = crush.splice_outline(new_a, inter[-1], inter[0], inter)
-            if cut_b:
-                inter_b = a_to_b(inter, a, b)
-                new_b, kept_b = crush.splice_outline(new_b, inter_b[0], inter_b[-1], inter_b[::-1])
-        tol = max(self.kept_tolerance * min(split.tolerances), crush.MIN_KEPT_TOLERANCE)
-        out_a, out_b = a.outline, b.outline
-        if cut_a:
-            out_a = self._checked(new_a, kept_a, tol, shape_a, lambda: split.regions_1, split.area_1, state, a.id)
-        if cut_b:
-            out_b = self._checked(new_b, kept_b, tol, shape_b, lambda: [a_to_b(r, a, b) for r in split.regions_2],
-                                  split.area_2, state, b.id)
-        return out_a, out_b
-
     @staticmethod
-    def _checked(new: np.ndarray, n_kept: int, tol: float, old: _Shape, regions: Callable[[], list],
-                 crushed: float, state: IncrementalState, who: str) -> np.ndarray:
-        """The spliced outline if it is a simple ring that lost exactly ``crushed``, else a shapely cut.
-
-        The kept boundary of a good splice is then simplified at ``tol`` [m] if the result is
-        still simple. ``regions()`` gives the crushed parts (body axes) for the shapely fallback.
-        ``old``'s own outline when the cut leaves nothing.
-        """
-        expect = abs(old.area) - crushed
-        if len(new) >= 3 and is_clear_ring(new, OUTLINE_CLEARANCE) \
-                and abs(abs(ring_signed_area(new)) - expect) <= 1e-9 + 1e-6 * crushed:
-            simple = crush.simplify_kept(new, n_kept, tol)
-            if 3 <= len(simple) < len(new) and is_clear_ring(simple, OUTLINE_CLEARANCE):
-                new = simple
-            return _capped(new)
+    def _repaired(old: _Shape, regions: Callable[[], list], crushed: float, state: IncrementalState,
+                  who: str) -> np.ndarray:
+        """The outline cut by shapely, where the splice along the interface failed its checks (not a
+        simple ring, or not the area Eq. (9) took off): ``old`` minus the crushed parts
+        ``regions()`` (body axes), its largest polygon cleared (:func:`clear_outline`) and capped;
+        ``old``'s own outline when the cut leaves nothing."""
         state.repairs.append(who)
         cut = old.get_polygon()
         for r in regions():
