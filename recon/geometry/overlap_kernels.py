@@ -13,12 +13,9 @@ coordinates' size, 1e5 times their rounding):
   vertex on an edge, no touching);
 * no crossing point within ``eps`` of an edge other than the two that cross there (two crossings
   on one edge apart, none at a vertex);
-* no ring of the overlap is a hole, none lies within rounding of the smallest area kept, no two
-  have areas within rounding of each other, and the outlines are not nested (no crossing at all,
-  yet overlapping);
-* no ring with more than two crossings has two pairs of crossings equally far apart (where the
-  crush split's chain ends would be chosen by the ring's first vertex, see
-  ``crush_kernels.chain_ends_of``).
+* no ring of the overlap lies within rounding of the smallest area kept, no two have areas within
+  rounding of each other (shapely's order of the parts would decide), and the outlines are not
+  nested (no crossing at all, yet overlapping).
 
 Otherwise it refuses (a status of :data:`REFUSALS`, which says why). In general position the overlap's boundary is the part of
 each ring inside the other, joined at the crossings: the walk of :func:`overlap` follows A
@@ -46,17 +43,15 @@ CERTIFIED = 0  #: the rings are the overlap's
 #: statuses of a refusal (ask shapely), by reason: a ring not simple by the margin, not
 #: counter-clockwise, of fewer than 3 vertices or not finite; a vertex or a crossing within the
 #: margin of an edge (shared, collinear or touching edges); the rings nested; the walk along the
-#: crossings inconsistent, or a loop a hole; an area within rounding of the threshold or of another;
-#: two pairs of a ring's crossings equally far apart
-NOT_SIMPLE, NEAR, NESTED, WALK, AREA, TIE = 1, 2, 3, 4, 5, 6
-REFUSALS = {NOT_SIMPLE: "not_simple", NEAR: "near", NESTED: "nested", WALK: "walk", AREA: "area", TIE: "tie"}
+#: crossings inconsistent (a safety net: it has not been seen); an area within rounding of the
+#: threshold or of another's
+NOT_SIMPLE, NEAR, NESTED, WALK, AREA = 1, 2, 3, 4, 5
+REFUSALS = {NOT_SIMPLE: "not_simple", NEAR: "near", NESTED: "nested", WALK: "walk", AREA: "area"}
 
 #: relative size of the general-position margin: eps = MARGIN * max(1, the largest |coordinate|)
 MARGIN = 1e-10
 #: [m^2 per m^2 of coordinate size squared, per vertex] the rounding of a shoelace area, widened
 AREA_ROUNDING = 1e-14
-#: the farthest pair of crossings of a ring is unique if the next is shorter by this fraction
-TIE_FRACTION = 1e-12
 
 _SPLIT = 134217729.0  # 2^27 + 1: Dekker's split of a double into two halves
 _FILTER = 3.3306690621773724e-16  # the error bound of the floating-point orientation (Ozaki et al.)
@@ -364,8 +359,7 @@ def overlap(a: np.ndarray, b: np.ndarray, min_area: float, clean_sine: float, cl
     size = na + nb + k
     loop_pts = np.empty((size, 2))
     loop_starts = np.zeros(k + 1, dtype=np.int64)
-    loop_nodes = np.empty(k, dtype=np.int64)  # the crossings of each loop, in turn
-    node_starts = np.zeros(k + 1, dtype=np.int64)
+    loop_of = np.empty(k, dtype=np.int64)  # the loop of each crossing
     visited = np.zeros(k, dtype=np.bool_)
     at = np.empty(k, dtype=np.int64)  # where each crossing is in loop_pts
     n_pts = n_loops = n_nodes = 0
@@ -378,7 +372,7 @@ def overlap(a: np.ndarray, b: np.ndarray, min_area: float, clean_sine: float, cl
             if visited[cur] or not enters[cur] or n_pts + 2 > size:
                 return WALK, no_points, no_starts
             visited[cur] = True
-            loop_nodes[n_nodes] = cur
+            loop_of[cur] = n_loops
             n_nodes += 1
             loop_pts[n_pts, 0], loop_pts[n_pts, 1] = node_x[cur], node_y[cur]
             at[cur] = n_pts
@@ -393,7 +387,7 @@ def overlap(a: np.ndarray, b: np.ndarray, min_area: float, clean_sine: float, cl
             if visited[out] or enters[out] or n_pts + 1 + gap_b[out] > size:
                 return WALK, no_points, no_starts
             visited[out] = True
-            loop_nodes[n_nodes] = out
+            loop_of[out] = n_loops
             n_nodes += 1
             loop_pts[n_pts, 0], loop_pts[n_pts, 1] = node_x[out], node_y[out]
             at[out] = n_pts
@@ -407,7 +401,6 @@ def overlap(a: np.ndarray, b: np.ndarray, min_area: float, clean_sine: float, cl
                 break
         n_loops += 1
         loop_starts[n_loops] = n_pts
-        node_starts[n_loops] = n_nodes
     if n_nodes != k:
         return WALK, no_points, no_starts
     # the loops: no hole, areas clear of the threshold and of each other; the largest first
@@ -419,10 +412,10 @@ def overlap(a: np.ndarray, b: np.ndarray, min_area: float, clean_sine: float, cl
         lo_x, lo_y, hi_x, hi_y = _bbox(ring)
         size2 = max(1.0, lo_x * lo_x, hi_x * hi_x, lo_y * lo_y, hi_y * hi_y)
         margins[q] = AREA_ROUNDING * ring.shape[0] * size2
-        if areas[q] <= 0.0 or abs(areas[q] - min_area) <= margins[q]:
+        if areas[q] <= 0.0:
+            return WALK, no_points, no_starts  # a hole (cannot be: two simple rings overlap in simple parts)
+        if abs(areas[q] - min_area) <= margins[q]:
             return AREA, no_points, no_starts
-        if not _unique_farthest_pair(node_x, node_y, loop_nodes[node_starts[q]:node_starts[q + 1]]):
-            return TIE, no_points, no_starts
     kept = np.empty(n_loops, dtype=np.int64)
     n_kept = 0
     for q in range(n_loops):
@@ -449,7 +442,7 @@ def overlap(a: np.ndarray, b: np.ndarray, min_area: float, clean_sine: float, cl
     for r in range(k):
         node = order_a[r]
         if not enters[node]:
-            q = _loop_of(node_starts, loop_nodes, node, n_loops)
+            q = loop_of[node]
             if first_out[q] < 0:
                 first_out[q] = node
     points = np.empty((n_pts, 2))
@@ -475,36 +468,6 @@ def overlap(a: np.ndarray, b: np.ndarray, min_area: float, clean_sine: float, cl
         n_out += 1
         starts[n_out] = m
     return CERTIFIED, points[:m], starts[:n_out + 1]
-
-
-@jit
-def _loop_of(node_starts: np.ndarray, loop_nodes: np.ndarray, node: int, n_loops: int) -> int:
-    """The loop whose crossings include ``node``."""
-    for q in range(n_loops):
-        for r in range(node_starts[q], node_starts[q + 1]):
-            if loop_nodes[r] == node:
-                return q
-    return -1
-
-
-@jit
-def _unique_farthest_pair(xs: np.ndarray, ys: np.ndarray, nodes: np.ndarray) -> bool:
-    """With more than two crossings on a ring, whether one pair of them is farther apart than
-    every other by more than :data:`TIE_FRACTION`."""
-    n = nodes.shape[0]
-    if n <= 2:
-        return True
-    best = second = -1.0
-    for u in range(n):
-        for v in range(u + 1, n):
-            dx = xs[nodes[u]] - xs[nodes[v]]
-            dy = ys[nodes[u]] - ys[nodes[v]]
-            d = dx * dx + dy * dy
-            if d > best:
-                best, second = d, best
-            elif d > second:
-                second = d
-    return second < best * (1.0 - TIE_FRACTION)
 
 
 @jit
