@@ -250,19 +250,18 @@ def test_the_unloading_gives_back_e_times_every_plastic_normal_impulse(monkeypat
     from recon.simulation.impact import incremental
 
     states, plastic = [], []
-    start, contact = incremental.IncrementalImpact.start, crush.contact_impulse
+    start, unload = incremental.IncrementalImpact.start, incremental.IncrementalImpact._restitution
 
     def recording_start(self, a, b):
         states.append(start(self, a, b))
         return states[-1]
 
-    def recording_contact(*args):
-        jt, jn = contact(*args)
-        plastic.append(jn)
-        return jt, jn
+    def recording_restitution(self, state, g_t, g_n, w_tt, w_tn, w_nn, j_t, j_n, *args):
+        plastic.append(j_n)  # every step with overlap: its plastic normal impulse (crush.contact_impulse)
+        return unload(self, state, g_t, g_n, w_tt, w_tn, w_nn, j_t, j_n, *args)
 
     monkeypatch.setattr(incremental.IncrementalImpact, "start", recording_start)
-    monkeypatch.setattr(incremental.crush, "contact_impulse", recording_contact)
+    monkeypatch.setattr(incremental.IncrementalImpact, "_restitution", recording_restitution)
     from scenes import ROOT
 
     scene = recon.load_scene(str(ROOT / "scenes" / "ricsac" / "ricsac04.toml")).with_impact(dt=0.0005, restitution=0.1)

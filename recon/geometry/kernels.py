@@ -16,12 +16,18 @@ environment variable ``NUMBA_DISABLE_JIT=1`` runs them as plain Python, for debu
 from __future__ import annotations
 
 import math
+from fractions import Fraction
 
 import numba
 import numpy as np
+from llvmlite import ir
+from numba.core import types
+from numba.extending import intrinsic, overload
 
 __all__ = [
     "jit",
+    "fma",
+    "rotated_to_world",
     "point_segment_distance2",
     "ring_distance2",
     "ring_signed_area",
@@ -55,6 +61,55 @@ def jit(function):  # type: ignore[no-untyped-def]
         return numba.njit(cache=True, **_OPTIONS)(function)
     except RuntimeError:  # "cannot cache function ...: no locator available for file ..."
         return numba.njit(cache=False, **_OPTIONS)(function)
+
+
+def fma(a: float, b: float, c: float) -> float:
+    """``a b + c`` rounded once (a fused multiply-add). Compiled it is the processor's instruction
+    (or the C library's exact ``fma`` where there is none); interpreted, exact through fractions."""
+    if hasattr(math, "fma"):  # Python 3.13
+        return math.fma(a, b, c)
+    return float(Fraction(a) * Fraction(b) + Fraction(c))
+
+
+@intrinsic
+def _fused_multiply_add(typingctx, a, b, c):  # type: ignore[no-untyped-def]
+    signature = types.float64(types.float64, types.float64, types.float64)
+
+    def codegen(context, builder, sig, args):  # type: ignore[no-untyped-def]
+        double = ir.DoubleType()
+        llvm_fma = builder.module.declare_intrinsic("llvm.fma", [double], ir.FunctionType(double, [double] * 3))
+        return builder.call(llvm_fma, args)
+
+    return signature, codegen
+
+
+@overload(fma)
+def _fma_compiled(a, b, c):  # type: ignore[no-untyped-def]
+    if all(isinstance(x, types.Float) for x in (a, b, c)):
+        return lambda a, b, c: _fused_multiply_add(a, b, c)
+    return None
+
+
+@jit
+def rotated_to_world(points: np.ndarray, cos_t: float, sin_t: float, tx: float, ty: float) -> np.ndarray:
+    """``points @ rotation(t).T + (tx, ty)``, each product of a row rounded as numpy's matrix
+    product rounds it with the OpenBLAS of numpy's wheels on an x86-64 processor with FMA (its
+    dgemm fuses one of the two products into the sum: for one row the first, ``x = fma(p0, c,
+    -s p1)``; for more rows the second, ``x = fma(p1, -s, c p0)``). So the impact step gives the
+    numbers to the bit that it gave when numpy did this product, and the same on every machine
+    (numpy's own product follows the machine's BLAS kernel)."""
+    n = points.shape[0]
+    out = np.empty((n, 2))
+    if n == 1:
+        p0, p1 = points[0, 0], points[0, 1]
+        out[0, 0] = fma(p0, cos_t, p1 * -sin_t) + tx
+        out[0, 1] = fma(p0, sin_t, p1 * cos_t) + ty
+        return out
+    for i in range(n):
+        p0, p1 = points[i, 0], points[i, 1]
+        out[i, 0] = fma(p1, -sin_t, p0 * cos_t) + tx
+        out[i, 1] = fma(p1, cos_t, p0 * sin_t) + ty
+    return out
 
 
 # Array plumbing as explicit loops: numpy's concatenate, fancy indexing and negative-step slices

@@ -47,6 +47,8 @@ __all__ = [
     "split_crushed_region",
     "CrushStep",
     "crush_step",
+    "StepImpulse",
+    "step_impulse",
 ]
 
 
@@ -223,9 +225,8 @@ def sliding_velocity(
     """
     (u1x, u1y), (r1x, r1y) = np.asarray(velocity_1, dtype=float).tolist(), np.asarray(r_1, dtype=float).tolist()
     (u2x, u2y), (r2x, r2y) = np.asarray(velocity_2, dtype=float).tolist(), np.asarray(r_2, dtype=float).tolist()
-    # v_i = velocity_i + yaw_rate_i * (-r_i,y, r_i,x), in plain floats
-    return np.array([(u1x + yaw_rate_1 * -r1y) - (u2x + yaw_rate_2 * -r2y),
-                     (u1y + yaw_rate_1 * r1x) - (u2y + yaw_rate_2 * r2x)])
+    return np.array(kernels.sliding_velocity(u1x, u1y, float(yaw_rate_1), r1x, r1y, u2x, u2y, float(yaw_rate_2),
+                                             r2x, r2y))
 
 
 def effective_compliance(
@@ -239,21 +240,10 @@ def effective_compliance(
     ``W = (1/m1 + 1/m2) I + r1perp r1perp^T / j1 + r2perp r2perp^T / j2``. Infinite mass or
     inertia (a fixed obstacle) contributes nothing.
     """
-    inv_m = _inv(mass_1) + _inv(mass_2)
     (r1x, r1y), (r2x, r2y) = np.asarray(r_1, dtype=float).tolist(), np.asarray(r_2, dtype=float).tolist()
     (tx, ty), (nx, ny) = np.asarray(t, dtype=float).tolist(), np.asarray(n, dtype=float).tolist()
-    # r_i perp = (-r_i,y, r_i,x), projected on t and n
-    p1t, p1n = -r1y * tx + r1x * ty, -r1y * nx + r1x * ny
-    p2t, p2n = -r2y * tx + r2x * ty, -r2y * nx + r2x * ny
-    i1, i2 = _inv(inertia_1), _inv(inertia_2)
-    w_tt = inv_m + i1 * p1t * p1t + i2 * p2t * p2t
-    w_tn = i1 * p1t * p1n + i2 * p2t * p2n
-    w_nn = inv_m + i1 * p1n * p1n + i2 * p2n * p2n
-    return w_tt, w_tn, w_nn
-
-
-def _inv(x: float) -> float:
-    return 0.0 if math.isinf(x) else 1.0 / x
+    return kernels.effective_compliance(float(mass_1), float(inertia_1), r1x, r1y, float(mass_2), float(inertia_2),
+                                        r2x, r2y, tx, ty, nx, ny)
 
 
 def contact_impulse(
@@ -269,45 +259,15 @@ def contact_impulse(
       that brings the sliding to zero (sticking) -- no chatter;
     * the plastic spring does not push the bodies apart: if ``F_n dt`` would turn the approach
       at the impact point into separation, the normal impulse is the one that ends the approach
-      (perfectly plastic unloading, the limit of the paper's scheme as dt -> 0).
+      (perfectly plastic unloading, the limit of the paper's scheme as dt -> 0): ``J_n`` with
+      ``g_n' = 0`` on the branch of Coulomb's law that is consistent (sticking, or sliding either
+      way), else by bisection.
 
     With both guards the post-step velocities satisfy ``J_n g_n' >= 0`` and ``J_t g_t' >= 0``,
     so the kinetic energy can only decrease in a step.
     """
-    if jn_max <= 0.0 or g_n <= 0.0:
-        return 0.0, 0.0
-
-    def tangential(jn: float) -> float:
-        return friction_impulse(g_t, w_tt, w_tn, jn, mu)
-
-    jn = jn_max
-    jt = tangential(jn)
-    if g_n - w_tn * jt - w_nn * jn >= 0.0:
-        return jt, jn
-    # The full step would overshoot: find J_n in [0, jn_max] with g_n' = 0 on a consistent branch.
-    candidates = []
-    if w_tt > 0.0 and mu > 0.0:
-        schur = w_nn - w_tn * w_tn / w_tt
-        if schur > 0.0:
-            candidates.append((g_n - w_tn * g_t / w_tt) / schur)
-    for sigma in (1.0, -1.0):
-        den = w_nn + sigma * mu * w_tn
-        if den > 0.0:
-            candidates.append(g_n / den)
-    for jn in candidates:
-        if 0.0 <= jn <= jn_max:
-            jt = tangential(jn)
-            if abs(g_n - w_tn * jt - w_nn * jn) <= 1e-9 * max(abs(g_n), 1e-12):
-                return jt, jn
-    # Fallback (ill-conditioned case): bisection on the monotone part.
-    lo, hi = 0.0, jn_max
-    for _ in range(60):
-        mid = 0.5 * (lo + hi)
-        if g_n - w_tn * tangential(mid) - w_nn * mid >= 0.0:
-            lo = mid
-        else:
-            hi = mid
-    return tangential(lo), lo
+    return kernels.contact_impulse(float(g_t), float(g_n), float(w_tt), float(w_tn), float(w_nn), float(jn_max),
+                                   float(mu))
 
 
 def friction_impulse(g_t: float, w_tt: float, w_tn: float, jn: float, mu: float) -> float:
@@ -316,11 +276,42 @@ def friction_impulse(g_t: float, w_tt: float, w_tn: float, jn: float, mu: float)
     ``mu jn`` against the sliding, or less if that would reverse it: then the impulse that
     brings the sliding to zero (sticking).
     """
-    if mu <= 0.0 or w_tt <= 0.0:
-        return 0.0
-    stick = (g_t - w_tn * jn) / w_tt
-    lim = mu * jn
-    return min(max(stick, -lim), lim)
+    return kernels.friction_impulse(float(g_t), float(w_tt), float(w_tn), float(jn), float(mu))
+
+
+class StepImpulse(NamedTuple):
+    """A step's impulse at its impact point (:func:`step_impulse`), global frame."""
+
+    point_x: float  #: [m] the impact point
+    point_y: float
+    g_t: float  #: [m/s] sliding velocity S (Eq. 4) before the impulse
+    g_n: float  #: [m/s] normal approach speed before the impulse
+    w_tt: float  #: compliance W (:func:`effective_compliance`)
+    w_tn: float
+    w_nn: float
+    j_t: float  #: [N s] tangential impulse on vehicle 2
+    j_n: float  #: [N s] normal impulse on vehicle 2
+    impulse_x: float  #: [N s] ``j_t t + j_n n``
+    impulse_y: float
+    interfaces: np.ndarray  #: the step's packed interfaces in the global frame
+
+
+def step_impulse(point_1: tuple[float, float], plane: float, pose_1: tuple, velocity_1: np.ndarray,
+                 yaw_rate_1: float, mass_1: float, inertia_1: float, pose_2: tuple, velocity_2: np.ndarray,
+                 yaw_rate_2: float, mass_2: float, inertia_2: float, jn_max: float, mu: float,
+                 interfaces_1: np.ndarray) -> StepImpulse:
+    """Steps (3)-(5) of procedure 2.6 at one impact point, compiled: the point ``point_1`` (vehicle
+    1's body axes) in the global frame, the plane ``plane`` [rad, global] as ``t = (cos, sin)`` and
+    ``n = (sin, -cos)`` (from 1 into 2), :func:`sliding_velocity` and :func:`effective_compliance`
+    there and :func:`contact_impulse` with ``jn_max = F_n dt``; and the interfaces (vehicle 1's body
+    axes, packed) in the global frame. ``pose = ((x, y), heading)``."""
+    (p1, angle_1), (p2, _) = pose_1, pose_2
+    (ax, ay), (bx, by) = np.asarray(p1, dtype=float).tolist(), np.asarray(p2, dtype=float).tolist()
+    (avx, avy), (bvx, bvy) = np.asarray(velocity_1, dtype=float).tolist(), np.asarray(velocity_2, dtype=float).tolist()
+    return StepImpulse._make(kernels.step_impulse(
+        float(point_1[0]), float(point_1[1]), float(plane), float(angle_1), ax, ay, avx, avy, float(yaw_rate_1),
+        float(mass_1), float(inertia_1), bx, by, bvx, bvy, float(yaw_rate_2), float(mass_2), float(inertia_2),
+        float(jn_max), float(mu), _ring(interfaces_1)))
 
 
 def splice_outline(outline: np.ndarray, start: np.ndarray, end: np.ndarray,

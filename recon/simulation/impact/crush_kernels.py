@@ -18,6 +18,7 @@ from recon.geometry.kernels import (
     count_true,
     douglas_peucker_keep,
     exact_sum,
+    fma,
     is_clear_ring,
     jit,
     line_centroid,
@@ -29,6 +30,7 @@ from recon.geometry.kernels import (
     rows_at,
     rows_where,
     rigid_transform,
+    rotated_to_world,
     stacked,
 )
 
@@ -728,3 +730,113 @@ def _checked_cut(new: np.ndarray, n_kept: int, tol: float, old_area: float, crus
                 new = capped
         return CUT, new
     return REPAIR, new
+
+
+# -- the impulse of a step (section 2.2, Eqs. 2-5): ``crush.sliding_velocity`` and the rest ---------
+@jit
+def sliding_velocity(u1x: float, u1y: float, w1: float, r1x: float, r1y: float,
+                     u2x: float, u2y: float, w2: float, r2x: float, r2y: float) -> tuple[float, float]:
+    """``crush.sliding_velocity``: A's velocity relative to B's at the impact point (Eq. 4)."""
+    # v_i = velocity_i + yaw_rate_i * (-r_i,y, r_i,x)
+    return ((u1x + w1 * -r1y) - (u2x + w2 * -r2y),
+            (u1y + w1 * r1x) - (u2y + w2 * r2x))
+
+
+@jit
+def _inverse(x: float) -> float:
+    return 0.0 if math.isinf(x) else 1.0 / x
+
+
+@jit
+def effective_compliance(mass_1: float, inertia_1: float, r1x: float, r1y: float, mass_2: float,
+                         inertia_2: float, r2x: float, r2y: float, tx: float, ty: float, nx: float,
+                         ny: float) -> tuple[float, float, float]:
+    """``crush.effective_compliance``: ``(w_tt, w_tn, w_nn)`` of ``dg = -W J`` (Eq. 2)."""
+    inv_m = _inverse(mass_1) + _inverse(mass_2)
+    # r_i perp = (-r_i,y, r_i,x), projected on t and n
+    p1t, p1n = -r1y * tx + r1x * ty, -r1y * nx + r1x * ny
+    p2t, p2n = -r2y * tx + r2x * ty, -r2y * nx + r2x * ny
+    i1, i2 = _inverse(inertia_1), _inverse(inertia_2)
+    w_tt = inv_m + i1 * p1t * p1t + i2 * p2t * p2t
+    w_tn = i1 * p1t * p1n + i2 * p2t * p2n
+    w_nn = inv_m + i1 * p1n * p1n + i2 * p2n * p2n
+    return w_tt, w_tn, w_nn
+
+
+@jit
+def friction_impulse(g_t: float, w_tt: float, w_tn: float, jn: float, mu: float) -> float:
+    """``crush.friction_impulse``: Coulomb's tangential impulse with a normal impulse ``jn`` (Eq. 5)."""
+    if mu <= 0.0 or w_tt <= 0.0:
+        return 0.0
+    stick = (g_t - w_tn * jn) / w_tt
+    lim = mu * jn
+    return min(max(stick, -lim), lim)
+
+
+@jit
+def contact_impulse(g_t: float, g_n: float, w_tt: float, w_tn: float, w_nn: float, jn_max: float,
+                    mu: float) -> tuple[float, float]:
+    """``crush.contact_impulse``: ``(J_t, J_n)`` of a step, Eqs. (5) and (7) without overshoot."""
+    if jn_max <= 0.0 or g_n <= 0.0:
+        return 0.0, 0.0
+    jn = jn_max
+    jt = friction_impulse(g_t, w_tt, w_tn, jn, mu)
+    if g_n - w_tn * jt - w_nn * jn >= 0.0:
+        return jt, jn
+    # The full step would overshoot: find J_n in [0, jn_max] with g_n' = 0 on a consistent branch.
+    candidates = np.empty(3)
+    n_candidates = 0
+    if w_tt > 0.0 and mu > 0.0:
+        schur = w_nn - w_tn * w_tn / w_tt
+        if schur > 0.0:
+            candidates[n_candidates] = (g_n - w_tn * g_t / w_tt) / schur
+            n_candidates += 1
+    for sigma in (1.0, -1.0):
+        den = w_nn + sigma * mu * w_tn
+        if den > 0.0:
+            candidates[n_candidates] = g_n / den
+            n_candidates += 1
+    for c in range(n_candidates):
+        jn = candidates[c]
+        if 0.0 <= jn <= jn_max:
+            jt = friction_impulse(g_t, w_tt, w_tn, jn, mu)
+            if abs(g_n - w_tn * jt - w_nn * jn) <= 1e-9 * max(abs(g_n), 1e-12):
+                return jt, jn
+    # Fallback (ill-conditioned case): bisection on the monotone part.
+    lo, hi = 0.0, jn_max
+    for _ in range(60):
+        mid = 0.5 * (lo + hi)
+        if g_n - w_tn * friction_impulse(g_t, w_tt, w_tn, mid, mu) - w_nn * mid >= 0.0:
+            lo = mid
+        else:
+            hi = mid
+    return friction_impulse(g_t, w_tt, w_tn, lo, mu), lo
+
+
+@jit
+def step_impulse(point_x: float, point_y: float, plane: float, angle_a: float, ax: float, ay: float,
+                 avx: float, avy: float, aw: float, am: float, aj: float, bx: float, by: float, bvx: float,
+                 bvy: float, bw: float, bm: float, bj: float, jn_max: float, mu: float,
+                 interfaces: np.ndarray):
+    """A step's impulse at its impact point (section 2.2): ``crush.step_impulse`` (which see).
+
+    Returns ``(point x, y, g_t, g_n, w_tt, w_tn, w_nn, J_t, J_n, impulse x, y, interfaces in the
+    global frame)``.
+    """
+    cos_a, sin_a = math.cos(angle_a), math.sin(angle_a)
+    one = np.empty((1, 2))
+    one[0, 0], one[0, 1] = point_x, point_y
+    world = rotated_to_world(one, cos_a, sin_a, ax, ay)  # A's body axes -> global
+    px, py = world[0, 0], world[0, 1]
+    cos_p, sin_p = math.cos(plane), math.sin(plane)
+    tx, ty = cos_p, sin_p
+    nx, ny = sin_p, -cos_p  # right of P -> Q: from A into B
+    r1x, r1y = px - ax, py - ay
+    r2x, r2y = px - bx, py - by
+    gx, gy = sliding_velocity(avx, avy, aw, r1x, r1y, bvx, bvy, bw, r2x, r2y)
+    w_tt, w_tn, w_nn = effective_compliance(am, aj, r1x, r1y, bm, bj, r2x, r2y, tx, ty, nx, ny)
+    g_t = gx * tx + gy * ty
+    g_n = gx * nx + gy * ny
+    j_t, j_n = contact_impulse(g_t, g_n, w_tt, w_tn, w_nn, jn_max, mu)
+    return (px, py, g_t, g_n, w_tt, w_tn, w_nn, j_t, j_n, j_t * tx + j_n * nx, j_t * ty + j_n * ny,
+            rotated_to_world(interfaces, cos_a, sin_a, ax, ay))

@@ -30,7 +30,7 @@ import shapely
 from shapely.geometry.polygon import orient
 
 from recon.geometry.kernels import clean_ring, clip_ears, is_clear_ring, ring_signed_area
-from recon.geometry.outline import as_outline, outline_polygon, polygonal_parts, relative_pose, rotation
+from recon.geometry.outline import as_outline, outline_polygon, polygonal_parts, relative_pose
 from recon.impact import ImpactStep, Participant
 from recon.scene.model import RestitutionLaw
 from recon.simulation.impact import crash3, crush
@@ -191,26 +191,24 @@ class IncrementalImpact:
             normal_force = crash3.interface_force(state.total_crushed_area, state.width, state.faces["a"],
                                                   state.faces["b"])
 
-        rot_a = rotation(a.angle).T  # A's body axes -> global, as a_to_world
         plane_a = split.plane  # Eq. (11), A's body axes
         plane = plane_a + a.angle
-        point_a = np.array((split.point_x, split.point_y))  # section 2.4
-        point = (point_a[None, :] @ rot_a + a.position)[0]
-        cos_p, sin_p = math.cos(plane), math.sin(plane)
-        t = np.array([cos_p, sin_p])
-        n = np.array([sin_p, -cos_p])  # right of P -> Q: from A into B
-        r_a, r_b = point - a.position, point - b.position
-        g = crush.sliding_velocity(a.velocity, a.yaw_rate, r_a, b.velocity, b.yaw_rate, r_b)
-        w_tt, w_tn, w_nn = crush.effective_compliance(a.mass, a.yaw_inertia, r_a, b.mass, b.yaw_inertia, r_b, t, n)
-        g_n = float(g @ n)
-        j_t, j_n = crush.contact_impulse(float(g @ t), g_n, w_tt, w_tn, w_nn, normal_force * dt, self.mu)
+        point_a = (split.point_x, split.point_y)  # section 2.4
+        # Eqs. (2)-(5) at the impact point: the sliding velocity, the compliance, the impulse
+        hit = crush.step_impulse(point_a, plane, a.pose, a.velocity, a.yaw_rate, a.mass, a.yaw_inertia,
+                                 b.pose, b.velocity, b.yaw_rate, b.mass, b.yaw_inertia, normal_force * dt, self.mu,
+                                 split.interface_points)
+        g_n, j_t, j_n = hit.g_n, hit.j_t, hit.j_n
         compressing = j_n > 0.0 and j_n >= normal_force * dt * (1.0 - 1e-9)
+        impulse = np.array((hit.impulse_x, hit.impulse_y))
         if unloading.is_elastic(self.restitution):
             if state.e is None:  # this impact's e, from its closing speed at first contact
                 state.e = unloading.restitution_at(self.restitution, g_n)
-            state.last_point, state.last_plane = point_a, plane_a
-            j_t, j_n, compressing = self._restitution(state, float(g @ t), g_n, w_tt, w_tn, w_nn, j_t, j_n,
+            state.last_point, state.last_plane = np.array(point_a), plane_a
+            j_t, j_n, compressing = self._restitution(state, hit.g_t, g_n, hit.w_tt, hit.w_tn, hit.w_nn, j_t, j_n,
                                                       compressing, normal_force, dt)
+            cos_p, sin_p = math.cos(plane), math.sin(plane)
+            impulse = j_t * np.array([cos_p, sin_p]) + j_n * np.array([sin_p, -cos_p])
 
         # the crush each vehicle reports is the area its outline lost: Eq. (9)'s split plus what
         # thinning the outline moved (so that crushed_area always matches outline_final)
@@ -220,12 +218,12 @@ class IncrementalImpact:
         state.shapes["a"], state.shapes["b"] = new_a, new_b
         lost_a = abs(shape_a.area) - abs(new_a.area)
         lost_b = abs(shape_b.area) - abs(new_b.area)
-        p, s = split.interface_points, split.interface_starts
+        p, s = hit.interfaces, split.interface_starts
         return ImpactStep(
             contact=True,
             finished=False,
-            impulse=j_t * t + j_n * n,
-            point=point,
+            impulse=impulse,
+            point=np.array((hit.point_x, hit.point_y)),
             plane_angle=plane,
             normal_force=normal_force,
             crushed_area_a=lost_a,
@@ -233,7 +231,7 @@ class IncrementalImpact:
             outline_a=new_a.outline,
             outline_b=new_b.outline,
             approach_speed=g_n,
-            interfaces=tuple(p[s[i]:s[i + 1]] @ rot_a + a.position for i in range(len(s) - 1)),
+            interfaces=tuple(p[s[i]:s[i + 1]] for i in range(len(s) - 1)),
             compressing=compressing,
         )
 
