@@ -7,8 +7,6 @@ it and its cost measured (``tools/bench_impact.py``).
 
 from __future__ import annotations
 
-from dataclasses import replace
-
 import numpy as np
 
 from recon.impact import ImpactModel, Participant
@@ -18,6 +16,25 @@ __all__ = ["solve_impact"]
 
 def _cross(r: np.ndarray, j: np.ndarray) -> float:
     return float(r[0] * j[1] - r[1] * j[0])
+
+
+def _moved(p: Participant, tau: float) -> Participant:
+    """``p`` carried ``tau`` [s] along at its velocity and yaw rate."""
+    return Participant(p.id, p.mass, p.yaw_inertia, p.stiffness, p.position + p.velocity * tau,
+                       p.angle + p.yaw_rate * tau, p.velocity, p.yaw_rate, p.outline)
+
+
+def _pushed(p: Participant, impulse: np.ndarray, point: np.ndarray, outline: np.ndarray | None) -> Participant:
+    """``p`` after an impulse at a point (global frame), with its new outline if it has one."""
+    return Participant(p.id, p.mass, p.yaw_inertia, p.stiffness, p.position, p.angle, p.velocity + impulse / p.mass,
+                       p.yaw_rate + _cross(point - p.position, impulse) / p.yaw_inertia,
+                       p.outline if outline is None else outline)
+
+
+def _with_outline(p: Participant, outline: np.ndarray | None) -> Participant:
+    if outline is None:
+        return p
+    return Participant(p.id, p.mass, p.yaw_inertia, p.stiffness, p.position, p.angle, p.velocity, p.yaw_rate, outline)
 
 
 def solve_impact(model: ImpactModel, a: Participant, b: Participant, dt: float,
@@ -32,8 +49,7 @@ def solve_impact(model: ImpactModel, a: Participant, b: Participant, dt: float,
     started = False
     t = 0.0
     while t < max_duration + 10.0:
-        a = replace(a, position=a.position + a.velocity * dt, angle=a.angle + a.yaw_rate * dt)
-        b = replace(b, position=b.position + b.velocity * dt, angle=b.angle + b.yaw_rate * dt)
+        a, b = _moved(a, dt), _moved(b, dt)
         t += dt
         step = model.step(state, a, b, dt)
         if not step.contact and not started:
@@ -45,18 +61,14 @@ def solve_impact(model: ImpactModel, a: Participant, b: Participant, dt: float,
             if float(j @ j) > 0.0:
                 p = np.asarray(step.point, dtype=float)
                 tau = step.rewind
-                a = replace(a, position=a.position - a.velocity * tau, angle=a.angle - a.yaw_rate * tau)
-                b = replace(b, position=b.position - b.velocity * tau, angle=b.angle - b.yaw_rate * tau)
-                b = replace(b, velocity=b.velocity + j / b.mass,
-                            yaw_rate=b.yaw_rate + _cross(p - b.position, j) / b.yaw_inertia)
-                a = replace(a, velocity=a.velocity - j / a.mass,
-                            yaw_rate=a.yaw_rate - _cross(p - a.position, j) / a.yaw_inertia)
-                a = replace(a, position=a.position + a.velocity * tau, angle=a.angle + a.yaw_rate * tau)
-                b = replace(b, position=b.position + b.velocity * tau, angle=b.angle + b.yaw_rate * tau)
-            if step.outline_a is not None:
-                a = replace(a, outline=step.outline_a)
-            if step.outline_b is not None:
-                b = replace(b, outline=step.outline_b)
+                if tau != 0.0:  # back to the instant the impulse acts
+                    a, b = _moved(a, -tau), _moved(b, -tau)
+                b = _pushed(b, j, p, step.outline_b)
+                a = _pushed(a, -j, p, step.outline_a)
+                if tau != 0.0:  # and forward again with the new velocities
+                    a, b = _moved(a, tau), _moved(b, tau)
+            else:
+                a, b = _with_outline(a, step.outline_a), _with_outline(b, step.outline_b)
         if step.finished or steps * dt >= max_duration - 1e-12:
             break
     return a, b, steps
