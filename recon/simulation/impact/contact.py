@@ -27,7 +27,7 @@ _overlap = _refusals = None  # the compiled kernel, loaded on first use (recon.g
 
 
 def overlap_in_a(a: Participant, b: Participant, clear_a: float = 0.0, clear_b: float = 0.0,
-                 polygon_a: shapely.Polygon | Callable[[], shapely.Polygon] | None = None,
+                 polygon_a: shapely.Polygon | Callable[[], shapely.Polygon] | None = None, certify: bool = True,
                  ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """B's outline in A's body axes, and the overlap polygons' rings packed: ``points``, with ring
     ``i`` at ``points[starts[i]:starts[i + 1]]`` (counter-clockwise, unclosed, cleaned of spurs
@@ -40,26 +40,37 @@ def overlap_in_a(a: Participant, b: Participant, clear_a: float = 0.0, clear_b: 
     where invalid input is repaired with ``make_valid`` and the overlay repeated with snap
     rounding, never silently wrong. ``clear_a`` / ``clear_b`` [m]: clearances the outlines are
     known to have (``is_clear_ring``; 0: not known, the kernel tests). ``polygon_a``: A's outline
-    as a polygon (or a function that builds it) for shapely.
+    as a polygon (or a function that builds it) for shapely. ``certify=False``: straight to
+    shapely (the caller has had the kernel's refusal already).
     """
-    global _overlap, _refusals
+    global _overlap
     if _overlap is None:
-        from recon.geometry.overlap_kernels import REFUSALS as _refusals
         from recon.geometry.overlap_kernels import overlap as _overlap
     b_in_a = relative_transform(b.outline, a.pose, b.pose)
     outline_a = np.ascontiguousarray(a.outline, dtype=np.float64)
-    status, points, starts = _overlap(outline_a, b_in_a, MIN_OVERLAP_AREA, DEGENERATE_SINE, clear_a, clear_b)
-    if status == 0:
-        OVERLAPS["certified"] += 1
-        return b_in_a, points, starts
-    reason = _refusals[status]
-    OVERLAPS[reason] = OVERLAPS.get(reason, 0) + 1
+    if certify:
+        status, points, starts = _overlap(outline_a, b_in_a, MIN_OVERLAP_AREA, DEGENERATE_SINE, clear_a, clear_b)
+        count_overlap(status)
+        if status == 0:
+            return b_in_a, points, starts
     if callable(polygon_a):
         polygon_a = polygon_a()
     rings = _shapely_rings(outline_polygon(outline_a) if polygon_a is None else polygon_a, b_in_a)
     if not rings:
         return b_in_a, np.empty((0, 2)), np.zeros(1, dtype=np.int64)
     return b_in_a, np.concatenate(rings), np.concatenate(([0], np.cumsum([len(r) for r in rings])))
+
+
+def count_overlap(status: int) -> None:
+    """Count one answer of the compiled overlap in :data:`OVERLAPS`: certified, or the reason it refused."""
+    global _refusals
+    if status == 0:
+        OVERLAPS["certified"] += 1
+        return
+    if _refusals is None:
+        from recon.geometry.overlap_kernels import REFUSALS as _refusals
+    reason = _refusals[status]
+    OVERLAPS[reason] = OVERLAPS.get(reason, 0) + 1
 
 
 def overlap_rings(a: Participant, b: Participant, polygon_a: shapely.Polygon | None = None,

@@ -47,6 +47,7 @@ __all__ = [
     "split_crushed_region",
     "CrushStep",
     "crush_step",
+    "overlap_and_split",
     "StepImpulse",
     "step_impulse",
 ]
@@ -277,6 +278,30 @@ def friction_impulse(g_t: float, w_tt: float, w_tn: float, jn: float, mu: float)
     brings the sliding to zero (sticking).
     """
     return kernels.friction_impulse(float(g_t), float(w_tt), float(w_tn), float(jn), float(mu))
+
+
+def overlap_and_split(outline_1: np.ndarray, outline_2: np.ndarray, to_1: tuple[float, float, float, float],
+                      to_2: tuple[float, float, float, float], clear_1: float, clear_2: float, min_area: float,
+                      clean_sine: float, share_1: float, n_points: int, relative_tolerance: float,
+                      kept_tolerance: float, cut_1: bool, cut_2: bool, area_1: float, area_2: float, clearance: float,
+                      max_vertices: int) -> tuple[int, int, CrushStep | None]:
+    """The overlap of the two outlines and, where the compiled overlap certifies it, :func:`crush_step`
+    of it, in one compiled call: ``(status, number of overlap polygons, the step or None)``.
+
+    ``to_1`` takes vehicle 2's body axes to vehicle 1's, ``to_2`` back; ``status`` is
+    ``recon.geometry.overlap_kernels.CERTIFIED`` or the reason the kernel refused (then the
+    caller finds the overlap with shapely and calls :func:`crush_step`). Otherwise as
+    :func:`crush_step`, which this is to the bit once the overlap is found.
+    """
+    out = kernels.overlap_and_split(
+        _ring(outline_1), _ring(outline_2), *to_1, *to_2, float(clear_1), float(clear_2), float(min_area),
+        float(clean_sine), float(share_1), _even_params(n_points), float(relative_tolerance), MIN_INTERFACE_TOLERANCE,
+        float(kept_tolerance), MIN_KEPT_TOLERANCE, bool(cut_1), bool(cut_2), float(area_1), float(area_2),
+        float(clearance), int(max_vertices))
+    status, n_rings = out[0], out[1]
+    if status != 0 or n_rings == 0:
+        return status, n_rings, None
+    return status, n_rings, CrushStep._make(out[2:])
 
 
 class StepImpulse(NamedTuple):

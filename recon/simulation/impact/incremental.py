@@ -31,12 +31,21 @@ from shapely.geometry.polygon import orient
 
 from recon.geometry.kernels import clean_ring, clip_ears, is_clear_ring, ring_signed_area
 from recon.geometry.outline import as_outline, outline_polygon, polygonal_parts, relative_pose
+from recon.geometry.overlap_kernels import CERTIFIED
 from recon.impact import ImpactStep, Participant
 from recon.scene.model import RestitutionLaw
 from recon.simulation.impact import crash3, crush
 from recon.simulation.impact import crush_kernels as kernels
 from recon.simulation.impact import restitution as unloading
-from recon.simulation.impact.contact import DEGENERATE_SINE, a_to_b, a_to_world, overlap_in_a, rings_of
+from recon.simulation.impact.contact import (
+    DEGENERATE_SINE,
+    MIN_OVERLAP_AREA,
+    a_to_b,
+    a_to_world,
+    count_overlap,
+    overlap_in_a,
+    rings_of,
+)
 
 __all__ = ["IncrementalImpact", "IncrementalState"]
 
@@ -160,31 +169,39 @@ class IncrementalImpact:
         """One time step of procedure 2.6."""
         shape_a = _outline_shape(state, "a", a.outline)
         shape_b = _outline_shape(state, "b", b.outline)
-        b_in_a, points, starts = overlap_in_a(a, b, shape_a.clearance, shape_b.clearance, shape_a.get_polygon)
-        if len(starts) == 1:  # Eq. (10): no new crushed area -> the impact ends
-            if state.phase == UNLOADING:
-                return self._unloading_step(state, a, b, dt)
-            return ImpactStep(contact=False, finished=True, impulse=np.zeros(2))
-        rings = None
-        if not state.face_names and (state.faces is not None or unloading.is_elastic(self.restitution)):
+        paper = state.faces is None  # the paper's single k per vehicle, Eqs. (6)-(9)
+        share_a = crush.crush_share(a.stiffness, b.stiffness) if paper else 0.5
+        found = None  # (b_in_a, points, starts): the overlap, once it is needed outside the compiled call
+        split = None
+        tried = paper and (bool(state.face_names) or not unloading.is_elastic(self.restitution))
+        if tried:
+            # the overlap, the split (Eq. 9), the impact point and plane (section 2.4, Eq. 11) and the
+            # cuts in one compiled call, where the compiled overlap can certify its answer
+            status, n_rings, split = crush.overlap_and_split(
+                a.outline, b.outline, relative_pose(a.pose, b.pose), relative_pose(b.pose, a.pose),
+                shape_a.clearance, shape_b.clearance, MIN_OVERLAP_AREA, DEGENERATE_SINE,
+                *self._split_settings(share_a, shape_a, shape_b))
+            count_overlap(status)
+            if status == CERTIFIED and n_rings == 0:  # Eq. (10): no new crushed area -> the impact ends
+                return self._apart_step(state, a, b, dt)
+        if split is None:  # the overlap by shapely (or its rings needed for the faces or the CRASH3 share)
+            found = overlap_in_a(a, b, shape_a.clearance, shape_b.clearance, shape_a.get_polygon, certify=not tried)
+            b_in_a, points, starts = found
+            if len(starts) == 1:  # Eq. (10)
+                return self._apart_step(state, a, b, dt)
             rings = rings_of(points, starts)
-            self._choose_faces(state, a, b, rings)
-        if state.faces is None:  # the paper's single k per vehicle, Eqs. (6)-(9)
-            share_a = crush.crush_share(a.stiffness, b.stiffness)
-        else:
-            rings = rings_of(points, starts) if rings is None else rings
-            share_a = self._crash3_share(state, a, b, rings, b_in_a)
-        # the split (Eq. 9), the impact point and plane (section 2.4, Eq. 11) and the cuts, compiled;
-        # a rigid B (an obstacle without stiffness) keeps its outline, and so does a rigid A
-        split = crush.crush_step(points, starts, a.outline, b_in_a, b.outline, relative_pose(b.pose, a.pose),
-                                 share_a, self.interface_points, self.interface_tolerance, self.kept_tolerance,
-                                 share_a > 0.0, share_a < 1.0, shape_a.area, shape_b.area,
-                                 OUTLINE_CLEARANCE, MAX_OUTLINE_VERTICES)
+            if not state.face_names and (not paper or unloading.is_elastic(self.restitution)):
+                self._choose_faces(state, a, b, rings)
+            if not paper:
+                share_a = self._crash3_share(state, a, b, rings, b_in_a)
+            # a rigid B (an obstacle without stiffness) keeps its outline, and so does a rigid A
+            split = crush.crush_step(points, starts, a.outline, b_in_a, b.outline, relative_pose(b.pose, a.pose),
+                                     *self._split_settings(share_a, shape_a, shape_b))
         state.total_crushed_area += split.area
         state.crushed_area_a += split.area_1
         state.crushed_area_b += split.area_2
         state.steps += 1
-        if state.faces is None:
+        if paper:
             k = crush.combined_stiffness(a.stiffness, b.stiffness)
             normal_force = k * state.total_crushed_area  # Eqs. (6)-(7)
         else:  # F = A w + B S, common to both (crash3, Eq. 2)
@@ -214,7 +231,8 @@ class IncrementalImpact:
         # thinning the outline moved (so that crushed_area always matches outline_final)
         new_a, new_b = shape_a, shape_b
         if split.status_1 != kernels.UNCUT or split.status_2 != kernels.UNCUT:
-            new_a, new_b = self._cut_shapes(state, a, b, split, shape_a, shape_b, points, starts, b_in_a, share_a)
+            overlap = (lambda: found) if found is not None else (lambda: overlap_in_a(a, b, polygon_a=shape_a.get_polygon))
+            new_a, new_b = self._cut_shapes(state, a, b, split, shape_a, shape_b, overlap, share_a)
         state.shapes["a"], state.shapes["b"] = new_a, new_b
         lost_a = abs(shape_a.area) - abs(new_a.area)
         lost_b = abs(shape_b.area) - abs(new_b.area)
@@ -235,16 +253,29 @@ class IncrementalImpact:
             compressing=compressing,
         )
 
+    def _split_settings(self, share_a: float, shape_a: _Shape, shape_b: _Shape) -> tuple:
+        """The arguments of ``crush.crush_step`` after the outlines and the transform: A's share of
+        the crush (Eq. 9) and the model's resolution, each rigid side left uncut."""
+        return (share_a, self.interface_points, self.interface_tolerance, self.kept_tolerance,
+                share_a > 0.0, share_a < 1.0, shape_a.area, shape_b.area, OUTLINE_CLEARANCE, MAX_OUTLINE_VERTICES)
+
+    def _apart_step(self, state: IncrementalState, a: Participant, b: Participant, dt: float) -> ImpactStep:
+        """A step without overlap: Eq. (10) ends the impact, unless the unloading still pushes."""
+        if state.phase == UNLOADING:
+            return self._unloading_step(state, a, b, dt)
+        return ImpactStep(contact=False, finished=True, impulse=np.zeros(2))
+
     def _cut_shapes(self, state: IncrementalState, a: Participant, b: Participant, split: crush.CrushStep,
-                    shape_a: _Shape, shape_b: _Shape, points: np.ndarray, starts: np.ndarray, b_in_a: np.ndarray,
-                    share_a: float) -> tuple[_Shape, _Shape]:
+                    shape_a: _Shape, shape_b: _Shape, overlap: Callable[[], tuple], share_a: float,
+                    ) -> tuple[_Shape, _Shape]:
         """The outlines ``crush_step`` cut, as shapes; an outline whose splice failed its checks is
-        cut by shapely instead (:meth:`_repaired`)."""
+        cut by shapely instead (:meth:`_repaired`). ``overlap()``: this step's ``overlap_in_a``."""
         regions = None
 
         def crushed_parts() -> crush.CrushSplit:  # the crushed regions, for the repair only
             nonlocal regions
             if regions is None:
+                b_in_a, points, starts = overlap()
                 regions = crush.split_crushed_region(rings_of(points, starts), a.outline, b_in_a, share_a,
                                                      self.interface_points, self.interface_tolerance)
             return regions
