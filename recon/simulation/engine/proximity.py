@@ -41,9 +41,16 @@ def convex_hull(points: np.ndarray) -> np.ndarray:
     """The convex hull of ``(n, 2)`` points, counter-clockwise, without collinear vertices
     (Andrew's monotone chain)."""
     n = points.shape[0]
-    # by x, then by y: a stable sort by y, then a stable sort of that by x
-    by_y = np.argsort(points[:, 1], kind="mergesort")
-    order = by_y[np.argsort(points[by_y, 0], kind="mergesort")]
+    # by x, then by y, ties in input order: a stable insertion sort (a few dozen points; numpy's
+    # argsort would cost seconds of compile time)
+    order = np.empty(n, dtype=np.int64)
+    for i in range(n):
+        px, py = points[i, 0], points[i, 1]
+        j = i - 1
+        while j >= 0 and (points[order[j], 0] > px or (points[order[j], 0] == px and points[order[j], 1] > py)):
+            order[j + 1] = order[j]
+            j -= 1
+        order[j + 1] = i
     hull = np.empty((2 * n + 1, 2))
     k = 0
     for idx in range(n):
@@ -220,17 +227,20 @@ def _placed(hull: np.ndarray, n: int, angle: float, x: float, y: float, out: np.
 @jit
 def near_contact(state: np.ndarray, rows: np.ndarray, radii: np.ndarray, hulls: np.ndarray, hull_counts: np.ndarray,
                  outlines: np.ndarray, counts: np.ndarray, triangles: np.ndarray, tri_circles: np.ndarray,
-                 horizon: float, margin: float) -> bool:
+                 horizon: float, margin: float, partner: np.ndarray) -> bool:
     """Whether any two vehicles, or a moving vehicle and an obstacle, could touch within
     ``horizon`` [s] (or already do), by the bound of the module docstring: the bounding circles,
     then the hulls, then the outlines themselves (``outlines[k, :counts[k]]``, body axes), each
-    test only for the pairs the one before could not rule out."""
+    test only for the pairs the one before could not rule out. ``partner[i]`` is the vehicle
+    welded to vehicle i (-1: none; an engaged pair, recon.simulation.engine.welds): that pair
+    touches for good and is skipped."""
     n = rows.shape[0]
     m = max(hulls.shape[1], outlines.shape[1])
     hull_a = np.empty((m, 2))
     hull_b = np.empty((m, 2))
     ring_a = np.empty((m, 2))
     ring_b = np.empty((m, 2))
+    three = np.int64(3)  # a triangle's vertex count as a plain integer: a literal 3 would compile its own copies
     for i in range(n):
         ri = rows[i]
         ai, xi, yi, vxi, vyi, wi = state[ri, 0], state[ri, 1], state[ri, 2], state[ri, 3], state[ri, 4], state[ri, 5]
@@ -239,6 +249,8 @@ def near_contact(state: np.ndarray, rows: np.ndarray, radii: np.ndarray, hulls: 
         hull_placed = False
         ring_placed = False
         for j in range(i + 1, n):
+            if partner[i] == j:
+                continue
             rj = rows[j]
             dvx, dvy = vxi - state[rj, 3], vyi - state[rj, 4]
             reach = math.sqrt(dvx * dvx + dvy * dvy) + spin_i + abs(state[rj, 5]) * radii[j]
@@ -268,12 +280,12 @@ def near_contact(state: np.ndarray, rows: np.ndarray, radii: np.ndarray, hulls: 
                 if not hull_placed:
                     _placed(hulls[i], hull_counts[i], ai, xi, yi, hull_a)
                     hull_placed = True
-                if convex_distance(hull_a, hull_counts[i], triangles[t], 3) > allowed:
+                if convex_distance(hull_a, hull_counts[i], triangles[t], three) > allowed:
                     continue
                 if not ring_placed:
                     _placed(outlines[i], counts[i], ai, xi, yi, ring_a)
                     ring_placed = True
-                if outlines_within(ring_a, counts[i], hull_a, hull_counts[i], triangles[t], 3, triangles[t], 3,
+                if outlines_within(ring_a, counts[i], hull_a, hull_counts[i], triangles[t], three, triangles[t], three,
                                    allowed):
                     return True
     return False

@@ -322,7 +322,8 @@ def transverse_lines(alpha: np.ndarray, beta: np.ndarray, even: np.ndarray,
     start_shared = _opposite(alpha[0], alpha[1], beta[0], beta[1]) if na > 2 and nb > 2 else False
     end_shared = _opposite(alpha[na - 1], alpha[na - 2], beta[nb - 1], beta[nb - 2]) if na > 2 and nb > 2 else False
     # lines from alpha's own points (its vertices, then the even points) onto beta, then beta's onto alpha
-    r = _lines_from(alpha, s_alpha, beta, s_beta, even, a_pts, a_s, b_pts, b_s, 0, start_shared, end_shared)
+    r = _lines_from(alpha, s_alpha, beta, s_beta, even, a_pts, a_s, b_pts, b_s, np.int64(0), start_shared,
+                    end_shared)  # (np.int64: a literal 0 would compile a copy of _lines_from of its own)
     n_all = _lines_from(beta, s_beta, alpha, s_alpha, even, b_pts, b_s, a_pts, a_s, r, start_shared, end_shared)
     # stable order by (a_s + b_s, b_s): insertion sort, a few dozen lines
     order = np.arange(n_all)
@@ -476,11 +477,11 @@ def splice(outline: np.ndarray, start: np.ndarray, end: np.ndarray,
     if count_true(keep[:n_start - 1]) < n_start - 1:
         # repeated points in the kept boundary: drop the later of each pair first, then as below
         kept = np.empty((n_start, 2))
-        kept[0] = ring[0]
-        m = 1
+        kept[0, 0], kept[0, 1] = ring[0, 0], ring[0, 1]
+        m = np.int64(1)  # (not a literal: stacked would compile a copy for it)
         for i in range(1, n_start):
             if math.sqrt((ring[i, 0] - ring[i - 1, 0]) ** 2 + (ring[i, 1] - ring[i - 1, 1]) ** 2) > _DUPLICATE:
-                kept[m] = ring[i]
+                kept[m, 0], kept[m, 1] = ring[i, 0], ring[i, 1]
                 m += 1
         ring = stacked(kept, ring[n_start:], m, ring.shape[0] - n_start)
         n_start = m
@@ -514,18 +515,18 @@ def simplify_kept(ring: np.ndarray, n_kept: int, tolerance: float) -> np.ndarray
             break
         # never two neighbours in one pass (their triangles share an edge); keep the smaller
         last = n_cross - 1
-        out[0] = pts[0]
+        out[0, 0], out[0, 1] = pts[0, 0], pts[0, 1]
         n_out = 1
         for i in range(n_cross):
             c = cross[i]
             if small[i] and not (i > 0 and small[i - 1] and cross[i - 1] <= c) \
                     and not (i < last and small[i + 1] and cross[i + 1] < c):
                 continue  # vertex i + 1 goes
-            out[n_out] = pts[i + 1]
+            out[n_out, 0], out[n_out, 1] = pts[i + 1, 0], pts[i + 1, 1]
             n_out += 1
         if n_out == m - 1:
             break  # nothing went
-        out[n_out] = pts[m - 1]
+        out[n_out, 0], out[n_out, 1] = pts[m - 1, 0], pts[m - 1, 1]
         n_out += 1
         for r in range(n_out):
             pts[r, 0], pts[r, 1] = out[r, 0], out[r, 1]
