@@ -125,7 +125,8 @@ def _overlap_unit() -> None:
     _, points, starts = ok.overlap(a, b + 1e-3, 1e-7, 1e-9, 0.0, 0.0)
     settings = (0.5, 16, 0.1, 1.0, True, True, 4.0, 4.0, 1e-9, 64)
     crush.crush_step(points, starts, a, b, b, (1.0, 0.0, 0.0, 0.0), *settings)
-    _, _, step = crush.overlap_and_split(a, b, (1.0, 0.0, 1.5, 0.5), (1.0, 0.0, -1.5, -0.5), 0.0, 0.0, 1e-7, 1e-9,
+    d = (1.5 + 1e-3, 0.5 + 1e-3)  # B's own outline is the square itself, A's axes shifted by d
+    _, _, step = crush.overlap_and_split(a, a, (1.0, 0.0, *d), (1.0, 0.0, -d[0], -d[1]), 0.0, 0.0, 1e-7, 1e-9,
                                          *settings)
     crush.step_impulse((1.75, 1.25), 0.1, ((0.0, 0.0), 0.0), np.zeros(2), 0.0, 1.0, 1.0, ((1.5, 0.5), 0.0),
                        np.zeros(2), 0.0, 1.0, 1.0, 1.0, 0.5, step.interface_points)
