@@ -16,7 +16,12 @@ For every scene in scenes/, against the base (``--base main``: a temporary git w
   kept the impact step until the bounding circles parted; and the approach to a contact switches
   to the impact step later, so a contact may begin one impact step apart).
 
-    python tools/compare_base.py [--base main]
+With ``--ricsac`` the RICSAC scenes (scenes/ricsac/) are compared too, with ``--impact-model
+rigid`` every scene runs with that model, and ``--only-as-is`` leaves out the ``circles``,
+``fine`` and ``run-out dt`` columns (issue 16's; a change that should move no number needs only
+``rel``, ``pos`` and ``deg``, which must then be 0).
+
+    python tools/compare_base.py [--base main] [--ricsac] [--impact-model rigid] [--only-as-is]
 """
 
 from __future__ import annotations
@@ -35,6 +40,8 @@ import glob, json, os, sys
 from dataclasses import replace
 import recon
 mode = sys.argv[1]
+patterns = sys.argv[2].split(",") if len(sys.argv) > 2 else ["scenes/*.toml"]
+model = sys.argv[3] if len(sys.argv) > 3 and sys.argv[3] else None
 if mode == "circles":  # the base's World.near_contact, as it was before issue 16
     import shapely
     from recon.simulation.engine import world as engine
@@ -58,11 +65,11 @@ if mode == "circles":  # the base's World.near_contact, as it was before issue 1
         return False
     engine.World.near_contact = near_contact
 out = {}
-for path in sorted(glob.glob("scenes/*.toml")):
+for path in sorted(p for pattern in patterns for p in glob.glob(pattern)):
     scene = recon.load_scene(path)
     if mode == "fine":
         scene = replace(scene, simulation=replace(scene.simulation, dt=scene.impact.dt))
-    result = recon.simulate(scene)
+    result = recon.simulate(scene) if model is None else recon.simulate(scene, impact_model=model)
     out[os.path.basename(path)] = {"dt": [scene.impact.dt, scene.simulation.dt],
                                    "trajectories": {vid: v.trajectory for vid, v in result.vehicles.items()}}
 print(json.dumps(out))
@@ -88,11 +95,22 @@ def difference(a: dict, b: dict) -> tuple[float, float, float]:
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--base", metavar="REF|DIR", default="main", help="the commit or checkout to compare with")
+    ap.add_argument("--ricsac", action="store_true", help="the RICSAC scenes (scenes/ricsac/) too")
+    ap.add_argument("--impact-model", default="", help="run every scene with this impact model (e.g. rigid)")
+    ap.add_argument("--only-as-is", action="store_true", help="only the rel, pos and deg columns")
     args = ap.parse_args()
     print(load_average())
+    scenes = ",".join(["scenes/*.toml"] + (["scenes/ricsac/*.toml"] if args.ricsac else []))
     with open_trees(args.base) as (new, base):
-        ours, circles, ours_fine = (new.json(DUMP, mode) for mode in ("as_is", "circles", "fine"))
-        theirs, theirs_fine = (base.json(DUMP, mode) for mode in ("as_is", "fine"))
+        def run(tree, mode):  # type: ignore[no-untyped-def]
+            if args.only_as_is and mode != "as_is":
+                return ours if tree is new else theirs  # (the columns are not printed)
+            return tree.json(DUMP, mode, scenes, args.impact_model)
+
+        ours = theirs = None
+        ours = run(new, "as_is")
+        theirs = run(base, "as_is")
+        circles, ours_fine, theirs_fine = run(new, "circles"), run(new, "fine"), run(base, "fine")
         print(f"trajectories against {base.label} (see the docstring for the columns):")
         print(f"{'scene':32s} {'dt imp/run ms':>13} | {'rel':>8} {'pos m':>8} {'deg':>8} | {'circles':>8} "
               f"{'fine':>8} | {'run-out dt: m':>13}")
@@ -104,6 +122,9 @@ def main() -> None:
             back = difference(circles[name]["trajectories"], theirs[name]["trajectories"])[0]
             fine = difference(ours_fine[name]["trajectories"], theirs_fine[name]["trajectories"])[0]
             step = difference(ours[name]["trajectories"], ours_fine[name]["trajectories"])[1]
+            if args.only_as_is:
+                print(f"{name:32s} {dt[0] * 1e3:6.1f}/{dt[1] * 1e3:4.1f}  | {rel:8.2g} {pos:8.2g} {head:8.2g} |")
+                continue
             print(f"{name:32s} {dt[0] * 1e3:6.1f}/{dt[1] * 1e3:4.1f}  | {rel:8.2g} {pos:8.2g} {head:8.2g} | "
                   f"{back:8.2g} {fine:8.2g} | {step:13.2g}")
     print(load_average())

@@ -57,7 +57,7 @@ def _impact_entry_points() -> tuple:
     from recon.simulation.impact import crush_kernels as ck
     from recon.simulation.vehicle import kernels as vk
 
-    return (ok.overlap, ck.overlap_and_split, ck.crush_step, ck.step_impulse, ck.split_ring, ck.splice, ck.simplify_kept, ck.impact_plane_angle,
+    return (ok.overlap, ck.crush_step, ck.step_impulse, ck.split_ring, ck.splice, ck.simplify_kept, ck.impact_plane_angle,
             ck.impact_point, ck.boundary_chains, gk.is_clear_ring, gk.ring_signed_area, gk.rigid_transform,
             gk.clean_ring, vk.tire_phase, vk.all_finite, vk.rest_candidates, pk.near_contact, pk.pack_outline,
             pk.outlines_apart)
@@ -93,9 +93,13 @@ def _square(dx: float = 0.0, dy: float = 0.0):  # type: ignore[no-untyped-def]
 
 
 def _crush_unit() -> None:
-    """The crush split of an impact step (section 2.3-2.4): chains, interface, plane, point."""
+    """The crush of an impact step (sections 2.3-2.4): chains, interface, plane, point, and the
+    crushed parts cut off the outlines, one step end to end (``crush_step``) and each part alone.
+    One unit: ``crush_step`` calls every kernel of the split and of the cut, which a worker of
+    their own would compile over again."""
     import numpy as np
 
+    from recon.geometry import kernels as gk
     from recon.simulation.impact import crush
 
     a, b = _square(), _square(1.5, 0.5)
@@ -105,43 +109,9 @@ def _crush_unit() -> None:
     crush.has_shared_edges(ring, a, b)
     crush.impact_plane_angle(split.interfaces)
     crush.impact_point(split.interfaces, split.centroid_1, split.centroid_2)
-    # the rigid model's and the unloading's impulse at one point (Eqs. 4-5)
-    t, n = np.array([1.0, 0.0]), np.array([0.0, -1.0])
-    crush.sliding_velocity(np.zeros(2), 0.0, t, np.zeros(2), 0.0, n)
-    crush.effective_compliance(1.0, 1.0, t, 1.0, 1.0, n, t, n)
-    crush.contact_impulse(0.1, 1.0, 1.0, 0.0, 1.0, 1.0, 0.5)
-    crush.friction_impulse(0.1, 1.0, 0.0, 1.0, 0.5)
-
-
-def _overlap_unit() -> None:
-    """The compiled overlap of two outlines (certified, or refused for shapely) and an impact step's
-    geometry in one call: the overlap, the split, the point and plane, the cuts; then the impulse."""
-    import numpy as np
-
-    from recon.geometry import overlap_kernels as ok
-    from recon.simulation.impact import crush
-
-    a, b = _square(), _square(1.5, 0.5)
-    _, points, starts = ok.overlap(a, b + 1e-3, 1e-7, 1e-9, 0.0, 0.0)
-    settings = (0.5, 16, 0.1, 1.0, True, True, 4.0, 4.0, 1e-9, 64)
-    crush.crush_step(points, starts, a, b, b, (1.0, 0.0, 0.0, 0.0), *settings)
-    d = (1.5 + 1e-3, 0.5 + 1e-3)  # B's own outline is the square itself, A's axes shifted by d
-    _, _, step = crush.overlap_and_split(a, a, (1.0, 0.0, *d), (1.0, 0.0, -d[0], -d[1]), 0.0, 0.0, 1e-7, 1e-9,
-                                         *settings)
-    crush.step_impulse((1.75, 1.25), 0.1, ((0.0, 0.0), 0.0), np.zeros(2), 0.0, 1.0, 1.0, ((1.5, 0.5), 0.0),
-                       np.zeros(2), 0.0, 1.0, 1.0, 1.0, 0.5, step.interface_points)
-
-
-def _outline_unit() -> None:
-    """Cutting the crushed part off an outline and keeping the outline clean."""
-    import numpy as np
-
-    from recon.geometry import kernels as gk
-    from recon.simulation.impact import crush
-
-    a = _square()
+    crush.crush_step(ring, np.array([0, 4], dtype=np.int64), a, b, a, (1.0, 0.0, -1.5, -0.5), 0.5, 16, 0.1, 1.0,
+                     True, True, 4.0, 4.0, 1e-9, 64)
     inter = np.array([[2.0, 0.5], [1.75, 1.25], [1.5, 2.0]])  # an interface, from P to Q
-    ring = np.array([[1.5, 0.5], [2.0, 0.5], [2.0, 2.0], [1.5, 2.0]])
     cut, kept = crush.splice_outline(a, inter[-1], inter[0], inter)
     crush.simplify_kept(cut, kept, 1e-3)
     gk.is_clear_ring(cut, 1e-9)
@@ -149,6 +119,25 @@ def _outline_unit() -> None:
     gk.ring_signed_area(cut)
     gk.rigid_transform(a, 1.0, 0.0, 0.0, 0.0)
     gk.clean_ring(np.concatenate((ring, ring[:1])), 1e-9)
+
+
+def _overlap_unit() -> None:
+    """The compiled overlap of two outlines (certified, or refused for shapely), and the impulse
+    at the impact point (Eqs. 2-5): a step's, and the rigid model's and the unloading's parts."""
+    import numpy as np
+
+    from recon.geometry import overlap_kernels as ok
+    from recon.simulation.impact import crush
+
+    a, b = _square(), _square(1.5 + 1e-3, 0.5 + 1e-3)
+    ok.overlap(a, b, 1e-7, 1e-9, 0.0, 0.0)
+    crush.step_impulse((1.75, 1.25), 0.1, ((0.0, 0.0), 0.0), np.zeros(2), 0.0, 1.0, 1.0, ((1.5, 0.5), 0.0),
+                       np.zeros(2), 0.0, 1.0, 1.0, 1.0, 0.5, np.array([[2.0, 0.5], [1.5, 2.0]]))
+    t, n = np.array([1.0, 0.0]), np.array([0.0, -1.0])
+    crush.sliding_velocity(np.zeros(2), 0.0, t, np.zeros(2), 0.0, n)
+    crush.effective_compliance(1.0, 1.0, t, 1.0, 1.0, n, t, n)
+    crush.contact_impulse(0.1, 1.0, 1.0, 0.0, 1.0, 1.0, 0.5)
+    crush.friction_impulse(0.1, 1.0, 0.0, 1.0, 0.5)
 
 
 def _tire_unit() -> None:
@@ -187,14 +176,13 @@ def _proximity_unit() -> None:
 UNITS: dict[str, Callable[[], None]] = {
     "crush": _crush_unit,
     "overlap": _overlap_unit,
-    "outline": _outline_unit,
     "tires": _tire_unit,
     "proximity": _proximity_unit,
 }
 
 #: [s] one core's time to compile each unit alone with a cold cache (``python tools/bench_compile.py``,
 #: its "alone" part, on a 2-core AMD EPYC machine); for the notice's estimate and the units' order
-UNIT_SECONDS: dict[str, float] = {"crush": 15.1, "overlap": 10.0, "outline": 7.8, "tires": 5.1, "proximity": 6.8}
+UNIT_SECONDS: dict[str, float] = {"crush": 26.0, "overlap": 10.0, "tires": 5.1, "proximity": 6.8}
 #: [s] a worker's start: Python, numpy, numba, the kernel modules
 _WORKER_START = 1.0
 

@@ -28,6 +28,8 @@ from typing import NamedTuple
 
 import numpy as np
 
+from recon.geometry.kernels import rigid_transform
+from recon.geometry.overlap_kernels import overlap
 from recon.simulation.impact import crush_kernels as kernels
 
 __all__ = [
@@ -286,22 +288,32 @@ def overlap_and_split(outline_1: np.ndarray, outline_2: np.ndarray, to_1: tuple[
                       kept_tolerance: float, cut_1: bool, cut_2: bool, area_1: float, area_2: float, clearance: float,
                       max_vertices: int) -> tuple[int, int, CrushStep | None]:
     """The overlap of the two outlines and, where the compiled overlap certifies it, :func:`crush_step`
-    of it, in one compiled call: ``(status, number of overlap polygons, the step or None)``.
+    of it: ``(status, number of overlap polygons, the step or None)``. Three compiled calls (B's
+    outline to A's axes, ``overlap_kernels.overlap``, ``crush_kernels.crush_step``), not one
+    kernel that joins them: such a kernel would compile the overlap and the split over again in
+    the worker that compiles it (``recon.simulation.compiled``), 8-10 s of the first run, for
+    about 2 us a step.
 
     ``to_1`` takes vehicle 2's body axes to vehicle 1's, ``to_2`` back; ``status`` is
     ``recon.geometry.overlap_kernels.CERTIFIED`` or the reason the kernel refused (then the
     caller finds the overlap with shapely and calls :func:`crush_step`). Otherwise as
     :func:`crush_step`, which this is to the bit once the overlap is found.
     """
-    out = kernels.overlap_and_split(
-        _ring(outline_1), _ring(outline_2), *to_1, *to_2, float(clear_1), float(clear_2), float(min_area),
-        float(clean_sine), float(share_1), _even_params(n_points), float(relative_tolerance), MIN_INTERFACE_TOLERANCE,
-        float(kept_tolerance), MIN_KEPT_TOLERANCE, bool(cut_1), bool(cut_2), float(area_1), float(area_2),
-        float(clearance), int(max_vertices))
-    status, n_rings = out[0], out[1]
+    c, s, tx, ty = to_1
+    outline_1 = _ring(outline_1)
+    outline_2 = _ring(outline_2)
+    b_in_a = rigid_transform(outline_2, c, s, tx, ty)
+    status, points, starts = overlap(outline_1, b_in_a, float(min_area), float(clean_sine), float(clear_1),
+                                     float(clear_2))
+    n_rings = len(starts) - 1
     if status != 0 or n_rings == 0:
         return status, n_rings, None
-    return status, n_rings, CrushStep._make(out[2:])
+    c, s, tx, ty = to_2
+    return status, n_rings, CrushStep._make(kernels.crush_step(
+        points, starts, outline_1, b_in_a, outline_2, float(c), float(s), float(tx), float(ty), float(share_1),
+        _even_params(n_points), float(relative_tolerance), MIN_INTERFACE_TOLERANCE, float(kept_tolerance),
+        MIN_KEPT_TOLERANCE, bool(cut_1), bool(cut_2), float(area_1), float(area_2), float(clearance),
+        int(max_vertices)))
 
 
 class StepImpulse(NamedTuple):

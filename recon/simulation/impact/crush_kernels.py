@@ -33,7 +33,6 @@ from recon.geometry.kernels import (
     rotated_to_world,
     stacked,
 )
-from recon.geometry.overlap_kernels import CERTIFIED, overlap
 
 _DUPLICATE = 1e-12  #: [m] points closer than this are one point
 #: a vehicle's part of an overlap smaller than this fraction of the overlap is no area (rounding)
@@ -842,28 +841,3 @@ def step_impulse(point_x: float, point_y: float, plane: float, angle_a: float, a
     j_t, j_n = contact_impulse(g_t, g_n, w_tt, w_tn, w_nn, jn_max, mu)
     return (px, py, g_t, g_n, w_tt, w_tn, w_nn, j_t, j_n, j_t * tx + j_n * nx, j_t * ty + j_n * ny,
             rotated_to_world(interfaces, cos_a, sin_a, ax, ay))
-
-
-@jit
-def overlap_and_split(outline_a: np.ndarray, outline_b: np.ndarray, c_ba: float, s_ba: float, tx_ba: float,
-                      ty_ba: float, c_ab: float, s_ab: float, tx_ab: float, ty_ab: float, clear_a: float,
-                      clear_b: float, min_area: float, clean_sine: float, share_1: float, even: np.ndarray,
-                      relative_tolerance: float, min_tolerance: float, kept_tolerance: float,
-                      min_kept_tolerance: float, cut_a: bool, cut_b: bool, area_a: float, area_b: float,
-                      clearance: float, max_vertices: int):
-    """B's outline to A's body axes (``(c_ba, s_ba, tx_ba, ty_ba)``), their overlap
-    (``overlap_kernels.overlap``) and, where it is certified and not empty, :func:`crush_step`:
-    ``(status, n_rings) + crush_step's tuple`` (dummies where there is no split to give)."""
-    b_in_a = rigid_transform(outline_b, c_ba, s_ba, tx_ba, ty_ba)
-    status, points, starts = overlap(outline_a, b_in_a, min_area, clean_sine, clear_a, clear_b)
-    n_rings = starts.shape[0] - 1
-    if status != CERTIFIED or n_rings == 0:
-        none = np.empty((0, 2))
-        return (status, n_rings, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, none, starts, 0.0, 0.0, 0.0,
-                UNCUT, outline_a, area_a, UNCUT, outline_b, area_b)
-    (area, a1, a2, c1x, c1y, c2x, c2y, inter, inter_starts, plane, px, py, status_a, new_a, new_area_a,
-     status_b, new_b, new_area_b) = crush_step(
-        points, starts, outline_a, b_in_a, outline_b, c_ab, s_ab, tx_ab, ty_ab, share_1, even, relative_tolerance,
-        min_tolerance, kept_tolerance, min_kept_tolerance, cut_a, cut_b, area_a, area_b, clearance, max_vertices)
-    return (status, n_rings, area, a1, a2, c1x, c1y, c2x, c2y, inter, inter_starts, plane, px, py, status_a, new_a,
-            new_area_a, status_b, new_b, new_area_b)
