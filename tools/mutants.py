@@ -47,6 +47,7 @@ ROOT = Path(__file__).resolve().parents[1]
 #: the law tests, fastest first (``-x`` stops at the first failure, so order is speed)
 LAW_TESTS = (
     "tests/test_law_residuals.py",
+    "tests/test_law_compiled_step.py",
     "tests/test_law_tire_closed_forms.py",
     "tests/test_tire_models.py",
     "tests/test_law_contact_kinematics.py",
@@ -104,6 +105,7 @@ TIRES = "recon/simulation/tires/models.py"
 FIT, RESIDUALS = "recon/analysis/reconstruct.py", "recon/analysis/residuals.py"
 REPORT = "recon/result/impact_report.py"
 WELD, WELDS = "recon/simulation/weld.py", "recon/simulation/engine/welds.py"
+OVERLAP = "recon/geometry/overlap_kernels.py"
 
 MUTANTS: tuple[Mutant, ...] = (
     # --- the crush model's pure functions (recon/simulation/impact/crush.py) ---------------------
@@ -111,23 +113,23 @@ MUTANTS: tuple[Mutant, ...] = (
        ("    return k1 * k2 / (k1 + k2)\n", "    return k1 + k2\n")),
     _m("M02", CRUSH, "Eq. 9 inverted: the stiffer vehicle takes the larger share of the crush",
        ("    return k2 / (k1 + k2)\n", "    return k1 / (k1 + k2)\n")),
-    _m("M03", CRUSH, "Eq. 4: the sign of vehicle 2's yaw-rate term in the sliding velocity flipped",
-       ("(u2x + yaw_rate_2 * -r2y)", "(u2x - yaw_rate_2 * -r2y)"), ("(u2y + yaw_rate_2 * r2x)", "(u2y - yaw_rate_2 * r2x)")),
-    _m("M04", CRUSH, "Eq. 4: vehicle 1's rotation left out of the sliding velocity",
-       ("(u1x + yaw_rate_1 * -r1y)", "(u1x + 0.0 * -r1y)"), ("(u1y + yaw_rate_1 * r1x)", "(u1y + 0.0 * r1x)")),
-    _m("M05", CRUSH, "vehicle 2's rotation left out of the effective compliance (the rigid impulse too large)",
-       ("i1, i2 = _inv(inertia_1), _inv(inertia_2)", "i1, i2 = _inv(inertia_1), 0.0")),
-    _m("M06", CRUSH, "vehicle 2's mass left out of the effective compliance",
-       ("inv_m = _inv(mass_1) + _inv(mass_2)", "inv_m = _inv(mass_1)")),
-    _m("M07", CRUSH, "the tangential-normal coupling of the compliance with the wrong sign",
+    _m("M03", KERNELS, "Eq. 4: the sign of vehicle 2's yaw-rate term in the sliding velocity flipped",
+       ("(u2x + w2 * -r2y)", "(u2x - w2 * -r2y)"), ("(u2y + w2 * r2x)", "(u2y - w2 * r2x)")),
+    _m("M04", KERNELS, "Eq. 4: vehicle 1's rotation left out of the sliding velocity",
+       ("(u1x + w1 * -r1y)", "(u1x + 0.0 * -r1y)"), ("(u1y + w1 * r1x)", "(u1y + 0.0 * r1x)")),
+    _m("M05", KERNELS, "vehicle 2's rotation left out of the effective compliance (the rigid impulse too large)",
+       ("i1, i2 = _inverse(inertia_1), _inverse(inertia_2)", "i1, i2 = _inverse(inertia_1), 0.0")),
+    _m("M06", KERNELS, "vehicle 2's mass left out of the effective compliance",
+       ("inv_m = _inverse(mass_1) + _inverse(mass_2)", "inv_m = _inverse(mass_1)")),
+    _m("M07", KERNELS, "the tangential-normal coupling of the compliance with the wrong sign",
        ("w_tn = i1 * p1t * p1n + i2 * p2t * p2n", "w_tn = -(i1 * p1t * p1n + i2 * p2t * p2n)")),
-    _m("M08", CRUSH, "the friction impulse between the bodies dropped entirely (Eq. 5)",
+    _m("M08", KERNELS, "the friction impulse between the bodies dropped entirely (Eq. 5)",
        ("    lim = mu * jn\n", "    lim = 0.0 * jn\n")),
-    _m("M09", CRUSH, "friction always at mu J_n, even when that reverses the sliding (chatter, energy gain)",
+    _m("M09", KERNELS, "friction always at mu J_n, even when that reverses the sliding (chatter, energy gain)",
        ("    return min(max(stick, -lim), lim)\n", "    return math.copysign(lim, stick)\n")),
-    _m("M10", CRUSH, "friction pushing along the sliding instead of against it",
+    _m("M10", KERNELS, "friction pushing along the sliding instead of against it",
        ("stick = (g_t - w_tn * jn) / w_tt", "stick = -(g_t - w_tn * jn) / w_tt")),
-    _m("M11", CRUSH, "no plastic unloading: the spring's full F_n dt even when it pushes the bodies apart",
+    _m("M11", KERNELS, "no plastic unloading: the spring's full F_n dt even when it pushes the bodies apart",
        ("    if g_n - w_tn * jt - w_nn * jn >= 0.0:\n        return jt, jn\n", "    if True:\n        return jt, jn\n")),
     _m("M12", CRUSH, "the impact point at the centroid of vehicle 1's crushed part, off the interface (section 2.4)",
        ("return np.array(kernels.impact_point(*_stacked(interfaces), c1x, c1y, c2x, c2y))", "return np.array([c1x, c1y])")),
@@ -140,8 +142,8 @@ MUTANTS: tuple[Mutant, ...] = (
        ("share_a = crush.crush_share(a.stiffness, b.stiffness)", "share_a = crush.crush_share(b.stiffness, a.stiffness)")),
     _m("M16", INC, "the impact plane left in vehicle 1's body axes (not turned to the global frame)",
        ("plane = plane_a + a.angle", "plane = plane_a")),
-    _m("M17", INC, "the normal pointing from B into A (the spring pulls the bodies together)",
-       ("n = np.array([sin_p, -cos_p])  # right of P -> Q", "n = np.array([-sin_p, cos_p])  # right of P -> Q")),
+    _m("M17", KERNELS, "the normal pointing from B into A (the spring pulls the bodies together)",
+       ("    nx, ny = sin_p, -cos_p  # right of P -> Q: from A into B\n", "    nx, ny = -sin_p, cos_p  # right of P -> Q: from A into B\n")),
     _m("M18", INC, "[impact] interface_points never reaching the model (the default 16 always)",
        ("return cls(mu=float(settings.mu), interface_points=int(settings.interface_points),",
         "return cls(mu=float(settings.mu),")),
@@ -151,17 +153,13 @@ MUTANTS: tuple[Mutant, ...] = (
     _m("M20", INC, "the model's interface_points not used by the crush split (16 always)",
        ("share_a, self.interface_points,", "share_a, 16,")),
     _m("M21", INC, "a rigid body's outline cut and the deformable one's kept (the flags swapped)",
-       ("share_a > 0.0, share_a < 1.0)", "share_a < 1.0, share_a > 0.0)")),
-    _m("M22", INC, "the lever arms of the two vehicles swapped in the sliding velocity (Eq. 3-4)",
-       ("g = crush.sliding_velocity(a.velocity, a.yaw_rate, r_a, b.velocity, b.yaw_rate, r_b)\n"
-        "        w_tt, w_tn, w_nn = crush.effective_compliance(a.mass, a.yaw_inertia, r_a, b.mass, b.yaw_inertia, r_b, t, n)\n"
-        "        g_n = float(g @ n)",
-        "g = crush.sliding_velocity(a.velocity, a.yaw_rate, r_b, b.velocity, b.yaw_rate, r_a)\n"
-        "        w_tt, w_tn, w_nn = crush.effective_compliance(a.mass, a.yaw_inertia, r_a, b.mass, b.yaw_inertia, r_b, t, n)\n"
-        "        g_n = float(g @ n)")),
-    _m("M23", INC, "the yaw inertias of the two vehicles swapped in the compliance",
-       ("crush.effective_compliance(a.mass, a.yaw_inertia, r_a, b.mass, b.yaw_inertia, r_b, t, n)\n        g_n = float(g @ n)",
-        "crush.effective_compliance(a.mass, b.yaw_inertia, r_a, b.mass, a.yaw_inertia, r_b, t, n)\n        g_n = float(g @ n)")),
+       ("share_a > 0.0, share_a < 1.0, shape_a.area", "share_a < 1.0, share_a > 0.0, shape_a.area")),
+    _m("M22", KERNELS, "the lever arms of the two vehicles swapped in the step's sliding velocity (Eq. 3-4)",
+       ("    gx, gy = sliding_velocity(avx, avy, aw, r1x, r1y, bvx, bvy, bw, r2x, r2y)\n",
+        "    gx, gy = sliding_velocity(avx, avy, aw, r2x, r2y, bvx, bvy, bw, r1x, r1y)\n")),
+    _m("M23", KERNELS, "the yaw inertias of the two vehicles swapped in the step's compliance",
+       ("    w_tt, w_tn, w_nn = effective_compliance(am, aj, r1x, r1y, bm, bj, r2x, r2y, tx, ty, nx, ny)\n",
+        "    w_tt, w_tn, w_nn = effective_compliance(am, bj, r1x, r1y, bm, aj, r2x, r2y, tx, ty, nx, ny)\n")),
     # --- the rigid model (recon/simulation/impact/rigid.py) --------------------------------------
     _m("M24", RIGID, "the restitution ignored: every rigid impact perfectly plastic",
        ("target_n = (1.0 + restitution) * g_n", "target_n = g_n")),
@@ -402,11 +400,19 @@ MUTANTS: tuple[Mutant, ...] = (
     _m("M188", RESIDUALS, "combined_rest scored at the plain mean of the CGs, not the mass-weighted common CG",
        ("        total, sx, sy = total + mass, sx + mass * x, sy + mass * y\n",
         "        total, sx, sy = total + 1.0, sx + x, sy + y\n")),
+    # --- the compiled impact step (issue 25: overlap_kernels.overlap, crush_kernels.crush_step, step_impulse) ---
+    _m("M140", KERNELS, "the compiled step impulse's lever arm of B measured from A's CG (W and S of Eqs. 2-4 wrong)",
+       ("    r2x, r2y = px - bx, py - by\n", "    r2x, r2y = px - ax, py - ay\n")),
+    _m("M141", OVERLAP, "nested outlines (no crossing, one inside the other) certified as apart: no crush at all",
+       ("        if _inside(a[0, 0], a[0, 1], b) or _inside(b[0, 0], b[0, 1], a):\n            return NESTED, no_points, no_starts\n",
+        "")),
+    _m("M142", KERNELS, "the compiled step counts B's part of each overlap polygon as A's (Delta S_2i = Delta S_1i)",
+       ("        a2 += s2\n", "        a2 += s1\n")),
     # --- the impact's end (recon/simulation/impact/incremental.py) -------------------------------------------
     _m("M112", INC, "Eq. 10 one step late: the second step without new crushed area ends the impact, not the first",
-       ("            return ImpactStep(contact=False, finished=True, impulse=np.zeros(2))\n",
-        "            state.idle = getattr(state, 'idle', 0) + 1\n"
-        "            return ImpactStep(contact=False, finished=state.idle > 1, impulse=np.zeros(2))\n")),
+       ("        return ImpactStep(contact=False, finished=True, impulse=np.zeros(2))\n",
+        "        state.idle = getattr(state, 'idle', 0) + 1\n"
+        "        return ImpactStep(contact=False, finished=state.idle > 1, impulse=np.zeros(2))\n")),
 )
 
 
