@@ -36,13 +36,20 @@ def test_the_rigid_model_built_from_a_scene_has_its_settings():
 @pytest.mark.parametrize("points", [3, 41])
 def test_every_crush_split_of_a_run_uses_the_scenes_interface_points(points, monkeypatch):
     seen = []
-    split = crush.crush_step  # every step's split, point, plane and cuts
+    split, joined = crush.crush_step, crush.overlap_and_split  # every step's split, point, plane and cuts
 
     def spy(points, starts, outline_1, outline_2_in_1, outline_2, to_2, share_1, n_points, *args, **kwargs):
         seen.append(n_points)
         return split(points, starts, outline_1, outline_2_in_1, outline_2, to_2, share_1, n_points, *args, **kwargs)
 
+    def spy_joined(*args):  # the overlap and the split (n_points its tenth argument)
+        out = joined(*args)
+        if out[2] is not None:
+            seen.append(args[9])
+        return out
+
     monkeypatch.setattr(crush, "crush_step", spy)
+    monkeypatch.setattr(crush, "overlap_and_split", spy_joined)
     impact = recon.simulate(paper_scene(interface_points=points, dt=0.005), stop_after_impact=True).impacts[0]
     assert len(seen) == impact.steps > 10
     assert set(seen) == {points}
