@@ -3,12 +3,14 @@
 numba compiles a kernel the first time a process calls it, and keeps the machine code in its
 cache beside the sources (``__pycache__``, or ``NUMBA_CACHE_DIR``); every later process loads it
 from there in milliseconds. The kernels are those of :mod:`recon.geometry.kernels`,
-:mod:`recon.simulation.impact.crush_kernels`, :mod:`recon.simulation.vehicle.kernels` and
-:mod:`recon.simulation.engine.proximity`. Compiling them all takes about 29 s of one core's
-time, most of it in numba's own type inference and lowering, a fixed cost of a few tenths of a
-second per function; LLVM's optimisation is a small part (measured: ``NUMBA_OPT=1`` compiles about a tenth
-faster for the same run time; ``NUMBA_OPT=0`` a fifth faster, but the paper's scene then runs
-1.2-2.4 times slower and numba cannot cache the kernels at all). So the first command that needs
+:mod:`recon.simulation.impact.crush_kernels`, :mod:`recon.simulation.vehicle.kernels`,
+:mod:`recon.simulation.engine.proximity` and :mod:`recon.geometry.overlap_kernels`. Compiling
+them all takes about 45 s of one core's time (53.8 s measured at a load of 12 on 2 cores; the
+set before the compiled overlap and step of issue 25, 36 s at a load of 7), most of it in
+numba's own type inference and lowering, a fixed cost of a few tenths of a second per function;
+LLVM's optimisation is a small part (measured: ``NUMBA_OPT=1`` compiles about a tenth faster for
+the same run time; ``NUMBA_OPT=0`` a fifth faster, but the paper's scene then runs 1.2-2.4 times
+slower and numba cannot cache the kernels at all). So the first command that needs
 them compiles them all at once in parallel processes (:func:`compile_kernels`), one line on
 standard error saying so, and no later run compiles anything (``tests/test_compile_once.py``).
 Kernels compile once per specialization: a literal integer argument (``f(x, 3)``) makes one of
@@ -181,7 +183,9 @@ UNITS: dict[str, Callable[[], None]] = {
 }
 
 #: [s] one core's time to compile each unit alone with a cold cache (``python tools/bench_compile.py``,
-#: its "alone" part, on a 2-core AMD EPYC machine); for the notice's estimate and the units' order
+#: its "alone" part, on a 2-core AMD EPYC machine); for the notice's estimate and the units' order.
+#: crush and overlap measured at a load of 12 (31.0 and 13.6 s CPU, tires there 6.0 against 5.1
+#: quiet), scaled by that ratio
 UNIT_SECONDS: dict[str, float] = {"crush": 26.0, "overlap": 10.0, "tires": 5.1, "proximity": 6.8}
 #: [s] a worker's start: Python, numpy, numba, the kernel modules
 _WORKER_START = 1.0
