@@ -202,6 +202,8 @@ class World:
         self.bodies: list[pymunk.Body] = []
         self.outlines: list[np.ndarray] = []
         self.drives: list[TireDrive | None] = []
+        #: per vehicle slot, its wheels as the run started them (a recorder reads them: recon.result.edr)
+        self.start_wheels: dict[int, WheelSet] = {}
         self.radii: list[float] = []
         self.shapes: dict[int, pymunk.Poly] = {}  #: each vehicle's hull in pymunk (the broad phase)
         triangles = []  #: the obstacles' triangles, global frame, counter-clockwise (near_contact)
@@ -239,6 +241,7 @@ class World:
                     tire = (tire_models or {}).get(spec.id)
                     wheels = WheelSet.build(spec.chassis, spec.mass, spec.yaw_inertia, self.road.gravity, tire,
                                             axle_loads.get(spec.id))
+                    self.start_wheels[index] = wheels
                     phase = self.tire_phase if compiled_tire(tire) is not None else None
                     drive = TireDrive(wheels, self.clock, friction, phase)
                     drive.attach(body)
@@ -684,10 +687,12 @@ class World:
         impact.impulse = impact.impulse + np.array((jx, jy))
         impact.dissipated += work
         poses = tuple((self.bodies[k].position.x, self.bodies[k].position.y, self.bodies[k].angle) for k in pair)
+        velocities = tuple((self.bodies[k].velocity.x, self.bodies[k].velocity.y, self.bodies[k].angular_velocity)
+                           for k in pair)  # after the weld: what a recorder's accelerometer integrates
         impact.step_log.append(StepRecord(t=self.t, dt=dt, impulse=(jx, jy), point=pivot,
                                           normal=(jx / size, jy / size) if size > 0.0 else (0.0, 0.0),
                                           normal_work=0.0, crushed=(0.0, 0.0), poses=poses,  # type: ignore[arg-type]
-                                          weld=True))
+                                          weld=True, velocities=velocities))  # type: ignore[arg-type]
         impact.engaged = True
         self._end(pair, impact, "engaged", latch=False)
         if not result.contact:  # Eq. (10): the impact ended with its last step that crushed
@@ -789,12 +794,16 @@ class World:
         poses = tuple((0.0, 0.0, 0.0) if self.obstacle[k] else
                       (self.bodies[k].position.x, self.bodies[k].position.y, self.bodies[k].angle) for k in pair)
         point = None if result.point is None else (float(result.point[0]), float(result.point[1]))
+        velocities = tuple((0.0, 0.0, 0.0) if self.obstacle[k] else
+                           (self.bodies[k].velocity.x, self.bodies[k].velocity.y, self.bodies[k].angular_velocity)
+                           for k in pair)
         return StepRecord(t=self.t, dt=dt, impulse=(float(impulse[0]), float(impulse[1])), point=point,
                           normal=step_normal(result), normal_work=normal_work,
                           crushed=(float(result.crushed_area_a), float(result.crushed_area_b)),
                           poses=poses, instantaneous=result.rewind > 0.0,  # type: ignore[arg-type]
                           normal_speed_before=None if speeds is None else float(speeds[0]),
-                          normal_speed_after=None if speeds is None else float(speeds[1]))
+                          normal_speed_after=None if speeds is None else float(speeds[1]),
+                          velocities=velocities)  # type: ignore[arg-type]
 
     def _relative_velocity(self, pair: tuple[int, int], point: tuple[float, float]) -> tuple[float, float]:
         """[m/s] velocity of ``pair``'s first body relative to its second at a global point."""
