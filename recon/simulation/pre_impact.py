@@ -40,6 +40,7 @@ braking at a for t_b, the contact speed is ``v - a t_b`` and the path ``v t_r + 
 
 from __future__ import annotations
 
+import bisect
 import math
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field, replace
@@ -246,10 +247,14 @@ def schedule(t_start: float, breakpoints: Sequence[float], dt: float, interval: 
     (-0.02, -0.015, -0.01, -0.005, 0.0)
     """
     points: list[float] = []
+    ordered: list[float] = []  #: the same points, sorted: a point within 1e-9 of t is a neighbour of t there
 
     def add(t: float) -> None:
-        if all(abs(t - p) > 1e-9 for p in points):
-            points.append(t)
+        k = bisect.bisect_left(ordered, t)
+        if (k > 0 and not abs(t - ordered[k - 1]) > 1e-9) or (k < len(ordered) and not abs(t - ordered[k]) > 1e-9):
+            return
+        points.append(t)
+        ordered.insert(k, t)
 
     for t in (t_start, 0.0, *(b for b in breakpoints if t_start - 1e-12 <= b <= 1e-12)):
         add(min(max(float(t), t_start), 0.0))
@@ -463,11 +468,16 @@ def _solve(scene: Scene, i: int, v: VehicleSpec, tire: object, rows: tuple, time
         x, y, heading, vx, vy, _ = lone.run(start_of(u), times)[0]
         return np.array([x, y, heading, signed_speed(heading, vx, vy)])
 
+    by_brake: dict[float, float] = {}  #: the driver's brake holds for long stretches: each value once
+
     def deceleration(t: float) -> float:  # [m/s^2] of the point-mass guess: every wheel's brake on the road's mu
         brake = wheels.driver(t)[1]
-        per_wheel = [mu if locked else max(b, brake) * mu + wheels.rolling_resistance
-                     for locked, b in zip(wheels.locked, wheels.brake)]
-        return g * sum(min(d, mu) for d in per_wheel) / len(per_wheel)
+        known = by_brake.get(brake)
+        if known is None:
+            per_wheel = [mu if locked else max(b, brake) * mu + wheels.rolling_resistance
+                         for locked, b in zip(wheels.locked, wheels.brake)]
+            known = by_brake[brake] = g * sum(min(d, mu) for d in per_wheel) / len(per_wheel)
+        return known
 
     x, y, heading, vx, vy, _ = contact
     target = (x, y, heading, signed_speed(heading, vx, vy))

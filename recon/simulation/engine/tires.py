@@ -26,7 +26,7 @@ import pymunk
 
 from recon.simulation.vehicle.model import WheelSet, body_drag, wheel_forces
 
-__all__ = ["TireDrive", "TirePhase", "Clock", "compiled_tire"]
+__all__ = ["TireDrive", "TirePhase", "Clock", "compiled_tire", "pack_zones", "pack_wheels"]
 
 
 class Clock:
@@ -52,6 +52,51 @@ def compiled_tire(model: object) -> tuple[float, tuple[float, ...]] | None:
     if kind is m.MagicFormulaTire:
         return vk.TIRE_MAGIC_FORMULA, (model.B, model.C, model.E)
     return None
+
+
+def pack_zones(friction) -> tuple[np.ndarray, np.ndarray]:  # type: ignore[no-untyped-def]
+    """The road's friction zones for the kernels: ``(zones, zone_xy)``, columns ``Z_*`` of
+    :mod:`recon.simulation.vehicle.kernels` and every zone's vertices one after the other."""
+    from recon.simulation.vehicle import kernels as vk
+
+    rings = [np.asarray(polygon.exterior.coords, dtype=float)[:-1] for polygon, _ in friction.zones]
+    zones = np.zeros((len(rings), vk.Z_COLUMNS))
+    zone_xy = np.ascontiguousarray(np.vstack(rings) if rings else np.zeros((0, 2)))
+    start = 0
+    for z, ((polygon, mu), ring) in enumerate(zip(friction.zones, rings)):
+        x0, y0, x1, y1 = polygon.bounds
+        zones[z] = (start, len(ring), mu, x0, y0, x1, y1)
+        start += len(ring)
+    return zones, zone_xy
+
+
+def pack_wheels(w: WheelSet, row: np.ndarray, wheels: np.ndarray) -> None:
+    """One vehicle's wheel set into its kernel rows: ``row`` (columns ``V_*``, the mode, body row
+    and input rows left as they are) and ``wheels`` (4, ``W_*``). Its tire model must be built in."""
+    from recon.simulation.vehicle import kernels as vk
+
+    code, params = compiled_tire(w.tire)  # type: ignore[misc]
+    row[vk.V_STEER] = w.steer
+    row[vk.V_ROLLING] = w.rolling_resistance
+    row[vk.V_DRAG] = w.drag
+    row[vk.V_MASS] = w.mass
+    row[vk.V_CG_HEIGHT] = w.cg_height
+    row[vk.V_WHEELBASE] = w.wheelbase
+    row[vk.V_TRACK_FRONT], row[vk.V_TRACK_REAR] = w.tracks
+    row[vk.V_ROLL_FRONT] = w.roll_share_front
+    row[vk.V_INPUT_STEERS] = 1.0 if w.input_steers else 0.0
+    row[vk.V_TIRE] = code
+    row[vk.V_P0:vk.V_P3 + 1] = 0.0
+    row[vk.V_P0:vk.V_P0 + len(params)] = params
+    for i in range(4):
+        wheel = wheels[i]
+        wheel[vk.W_X], wheel[vk.W_Y] = w.positions[i]
+        wheel[vk.W_LOAD] = w.loads[i]
+        wheel[vk.W_LOCKED] = 1.0 if w.locked[i] else 0.0
+        wheel[vk.W_BRAKE] = w.brake[i]
+        wheel[vk.W_STEERED] = 1.0 if w.steered[i] else 0.0
+        wheel[vk.W_MASS_LONG] = w.mass_long[i]
+        wheel[vk.W_MASS_LAT] = w.mass_lat[i]
 
 
 class TireDrive:
@@ -182,14 +227,7 @@ class TirePhase:
         self.space = space
         self.clock = clock
         self.road_mu = float(friction.mu)
-        zones = [np.asarray(polygon.exterior.coords, dtype=float)[:-1] for polygon, _ in friction.zones]
-        self.zones = np.zeros((len(zones), vk.Z_COLUMNS))
-        self.zone_xy = np.ascontiguousarray(np.vstack(zones) if zones else np.zeros((0, 2)))
-        start = 0
-        for z, ((polygon, mu), ring) in enumerate(zip(friction.zones, zones)):
-            x0, y0, x1, y1 = polygon.bounds
-            self.zones[z] = (start, len(ring), mu, x0, y0, x1, y1)
-            start += len(ring)
+        self.zones, self.zone_xy = pack_zones(friction)
         self.drives: list[TireDrive] = []
         self.bodies: list[pymunk.Body] = []
         self.vehicles = np.zeros((0, vk.V_COLUMNS))
@@ -218,31 +256,7 @@ class TirePhase:
         return slot
 
     def _pack(self, slot: int) -> None:
-        vk = self._vk
-        w = self.drives[slot].wheels
-        code, params = compiled_tire(w.tire)
-        row = self.vehicles[slot]
-        row[vk.V_STEER] = w.steer
-        row[vk.V_ROLLING] = w.rolling_resistance
-        row[vk.V_DRAG] = w.drag
-        row[vk.V_MASS] = w.mass
-        row[vk.V_CG_HEIGHT] = w.cg_height
-        row[vk.V_WHEELBASE] = w.wheelbase
-        row[vk.V_TRACK_FRONT], row[vk.V_TRACK_REAR] = w.tracks
-        row[vk.V_ROLL_FRONT] = w.roll_share_front
-        row[vk.V_INPUT_STEERS] = 1.0 if w.input_steers else 0.0
-        row[vk.V_TIRE] = code
-        row[vk.V_P0:vk.V_P3 + 1] = 0.0
-        row[vk.V_P0:vk.V_P0 + len(params)] = params
-        for i in range(4):
-            wheel = self.wheels[slot, i]
-            wheel[vk.W_X], wheel[vk.W_Y] = w.positions[i]
-            wheel[vk.W_LOAD] = w.loads[i]
-            wheel[vk.W_LOCKED] = 1.0 if w.locked[i] else 0.0
-            wheel[vk.W_BRAKE] = w.brake[i]
-            wheel[vk.W_STEERED] = 1.0 if w.steered[i] else 0.0
-            wheel[vk.W_MASS_LONG] = w.mass_long[i]
-            wheel[vk.W_MASS_LAT] = w.mass_lat[i]
+        pack_wheels(self.drives[slot].wheels, self.vehicles[slot], self.wheels[slot])
 
     def _pack_inputs(self) -> None:
         vk = self._vk

@@ -47,6 +47,8 @@ __all__ = [
     "py_hypot",
     "builtin_tire_force",
     "tire_phase",
+    "vehicle_step_force",
+    "lone_run",
     "vehicle_wheel_forces",
     "V_COLUMNS",
     "W_COLUMNS",
@@ -360,6 +362,60 @@ def vehicle_wheel_forces(vehicle: np.ndarray, wheels: np.ndarray, inputs: np.nda
 
 
 @jit
+def vehicle_step_force(vehicle: np.ndarray, wheels: np.ndarray, inputs: np.ndarray, zones: np.ndarray,
+                       zone_xy: np.ndarray, road_mu: float, t: float, dt: float, a0: float, x0: float, y0: float,
+                       vx: float, vy: float, w: float, accel: np.ndarray, forces: np.ndarray,
+                       ) -> tuple[float, float, float]:
+    """One vehicle's ``(fx, fy, torque)`` for the step of ``dt`` [s] from the state ``a0, x0, y0,
+    vx, vy, w`` (angle, position, velocity, yaw rate): the forces at the pose pymunk's position
+    update will give it, summed as pymunk sums them; ``accel`` (2,) becomes the CG acceleration
+    (body axes) of the next step's load transfer, ``forces`` (4, 2) the wheels' body-axes forces."""
+    # cpBodyUpdatePosition (v_bias and w_bias are zero: pymunk resolves no contact)
+    x = x0 + (vx + 0.0) * dt
+    y = y0 + (vy + 0.0) * dt
+    angle = a0 + (w + 0.0) * dt
+    vehicle_wheel_forces(vehicle, wheels, inputs, zones, zone_xy, road_mu, angle, x, y, vx, vy, w, t, dt,
+                         accel[0], accel[1], forces)
+    # the body's transform (cpBody's SetTransform with the CG at the origin) and
+    # cpBodyApplyForceAtLocalPoint at each wheel, in order
+    ta, tb = math.cos(angle), math.sin(angle)
+    tc, td = -tb, ta
+    tx, ty = x - (0.0 * ta - 0.0 * tb), y - (0.0 * tb + 0.0 * ta)
+    cog_x, cog_y = ta * 0.0 + tc * 0.0 + tx, tb * 0.0 + td * 0.0 + ty
+    fx_sum, fy_sum, torque = 0.0, 0.0, 0.0
+    for i in range(4):
+        bfx, bfy = forces[i, 0], forces[i, 1]
+        px, py = wheels[i, W_X], wheels[i, W_Y]
+        gfx, gfy = ta * bfx + tc * bfy, tb * bfx + td * bfy
+        gpx, gpy = ta * px + tc * py + tx, tb * px + td * py + ty
+        fx_sum += gfx
+        fy_sum += gfy
+        rx, ry = gpx - cog_x, gpy - cog_y
+        torque += rx * gfy - ry * gfx
+    drag_x, drag_y = 0.0, 0.0
+    if vehicle[V_DRAG] > 0.0:  # body_drag, applied at the CG (no torque)
+        speed = py_hypot(vx, vy)
+        if speed > 0.0:
+            mass = vehicle[V_MASS]
+            magnitude = _min(mass * vehicle[V_DRAG], mass * speed / dt)
+            drag_x, drag_y = -magnitude * vx / speed, -magnitude * vy / speed
+        fx_sum += drag_x
+        fy_sum += drag_y
+        torque += 0.0 * drag_y - 0.0 * drag_x
+    if vehicle[V_CG_HEIGHT] > 0.0:  # the CG acceleration from the road forces (body axes)
+        bx = 0.0
+        by = 0.0
+        for i in range(4):
+            bx += forces[i, 0]
+            by += forces[i, 1]
+        if vehicle[V_DRAG] > 0.0:
+            bx, by = bx + ta * drag_x + tb * drag_y, by - tb * drag_x + ta * drag_y
+        accel[0] = bx / vehicle[V_MASS]
+        accel[1] = by / vehicle[V_MASS]
+    return fx_sum, fy_sum, torque
+
+
+@jit
 def tire_phase(state: np.ndarray, vehicles: np.ndarray, wheels: np.ndarray, inputs: np.ndarray,
                zones: np.ndarray, zone_xy: np.ndarray, road_mu: float, t: float, dt: float,
                accel: np.ndarray, out: np.ndarray) -> int:
@@ -384,53 +440,55 @@ def tire_phase(state: np.ndarray, vehicles: np.ndarray, wheels: np.ndarray, inpu
             continue
         acting += 1
         r = int(vehicle[V_ROW])
-        a0, x0, y0, vx, vy, w = state[r, 0], state[r, 1], state[r, 2], state[r, 3], state[r, 4], state[r, 5]
-        # cpBodyUpdatePosition (v_bias and w_bias are zero: pymunk resolves no contact)
-        x = x0 + (vx + 0.0) * dt
-        y = y0 + (vy + 0.0) * dt
-        angle = a0 + (w + 0.0) * dt
-        vehicle_wheel_forces(vehicle, wheels[v], inputs, zones, zone_xy, road_mu, angle, x, y, vx, vy, w, t, dt,
-                             accel[v, 0], accel[v, 1], forces)
-        # the body's transform (cpBody's SetTransform with the CG at the origin) and
-        # cpBodyApplyForceAtLocalPoint at each wheel, in order
-        ta, tb = math.cos(angle), math.sin(angle)
-        tc, td = -tb, ta
-        tx, ty = x - (0.0 * ta - 0.0 * tb), y - (0.0 * tb + 0.0 * ta)
-        cog_x, cog_y = ta * 0.0 + tc * 0.0 + tx, tb * 0.0 + td * 0.0 + ty
-        fx_sum, fy_sum, torque = 0.0, 0.0, 0.0
-        for i in range(4):
-            bfx, bfy = forces[i, 0], forces[i, 1]
-            px, py = wheels[v, i, W_X], wheels[v, i, W_Y]
-            gfx, gfy = ta * bfx + tc * bfy, tb * bfx + td * bfy
-            gpx, gpy = ta * px + tc * py + tx, tb * px + td * py + ty
-            fx_sum += gfx
-            fy_sum += gfy
-            rx, ry = gpx - cog_x, gpy - cog_y
-            torque += rx * gfy - ry * gfx
-        drag_x, drag_y = 0.0, 0.0
-        if vehicle[V_DRAG] > 0.0:  # body_drag, applied at the CG (no torque)
-            speed = py_hypot(vx, vy)
-            if speed > 0.0:
-                mass = vehicle[V_MASS]
-                magnitude = _min(mass * vehicle[V_DRAG], mass * speed / dt)
-                drag_x, drag_y = -magnitude * vx / speed, -magnitude * vy / speed
-            fx_sum += drag_x
-            fy_sum += drag_y
-            torque += 0.0 * drag_y - 0.0 * drag_x
-        out[r, 0] = fx_sum
-        out[r, 1] = fy_sum
+        fx, fy, torque = vehicle_step_force(vehicle, wheels[v], inputs, zones, zone_xy, road_mu, t, dt, state[r, 0],
+                                            state[r, 1], state[r, 2], state[r, 3], state[r, 4], state[r, 5],
+                                            accel[v], forces)
+        out[r, 0] = fx
+        out[r, 1] = fy
         out[r, 2] = torque
-        if vehicle[V_CG_HEIGHT] > 0.0:  # the CG acceleration from the road forces (body axes)
-            bx = 0.0
-            by = 0.0
-            for i in range(4):
-                bx += forces[i, 0]
-                by += forces[i, 1]
-            if vehicle[V_DRAG] > 0.0:
-                bx, by = bx + ta * drag_x + tb * drag_y, by - tb * drag_x + ta * drag_y
-            accel[v, 0] = bx / vehicle[V_MASS]
-            accel[v, 1] = by / vehicle[V_MASS]
     return acting
+
+
+@jit
+def lone_run(vehicle: np.ndarray, wheels: np.ndarray, inputs: np.ndarray, zones: np.ndarray, zone_xy: np.ndarray,
+             road_mu: float, mass: float, moment: float, times: np.ndarray, states: np.ndarray) -> float:
+    """One vehicle alone on the road, its tires acting, stepped through ``times`` [s] as pymunk
+    steps a lone body (:class:`recon.simulation.engine.solo.LoneVehicle`): the forces of
+    :func:`vehicle_step_force`, then ``cpBodyUpdatePosition`` and ``cpBodyUpdateVelocity`` with
+    no gravity and no damping (``v + (0 + f m_inv) dt``, ``w + t i_inv dt``, with ``m_inv = 1 / m``
+    and ``i_inv = 1 / i`` as chipmunk keeps them). The pre-impact phase's shooting runs it.
+
+    ``states[0]`` is the start state ``(x, y, heading, vx, vy, yaw_rate)`` at ``times[0]``; row k
+    becomes the state at ``times[k]``. Returns the CG path [m], the sum of the steps' chords
+    (``math.hypot`` as CPython computes it).
+    """
+    m_inv = 1.0 / mass
+    i_inv = 1.0 / moment
+    x, y, a = states[0, 0], states[0, 1], states[0, 2]
+    vx, vy, w = states[0, 3], states[0, 4], states[0, 5]
+    accel = np.zeros(2)
+    forces = np.empty((4, 2))
+    path = 0.0
+    for k in range(times.shape[0] - 1):
+        t = times[k]
+        dt = times[k + 1] - t
+        fx, fy, torque = vehicle_step_force(vehicle, wheels, inputs, zones, zone_xy, road_mu, t, dt, a, x, y, vx, vy,
+                                            w, accel, forces)
+        qx = x + (vx + 0.0) * dt
+        qy = y + (vy + 0.0) * dt
+        a = a + (w + 0.0) * dt
+        vx = vx * 1.0 + (0.0 + fx * m_inv) * dt
+        vy = vy * 1.0 + (0.0 + fy * m_inv) * dt
+        w = w * 1.0 + torque * i_inv * dt
+        path += py_hypot(qx - x, qy - y)
+        x, y = qx, qy
+        states[k + 1, 0] = x
+        states[k + 1, 1] = y
+        states[k + 1, 2] = a
+        states[k + 1, 3] = vx
+        states[k + 1, 4] = vy
+        states[k + 1, 5] = w
+    return path
 
 
 # -- the engine's bookkeeping after a step -----------------------------------------------------
