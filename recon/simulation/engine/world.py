@@ -4,8 +4,8 @@ pymunk owns the rigid-body bookkeeping: each vehicle is a ``pymunk.Body`` with t
 mass and yaw inertia (shapes carry no mass), whose single ``Poly`` is the convex hull of the
 vehicle's original outline. The hull only serves as the broad phase: the outline shrinks as it
 is crushed, so it always lies inside the hull. A collision handler for vehicle pairs switches
-pymunk's own contact response off (``arbiter.process_collision = False``) and records the
-pair; after ``space.step`` the impact model resolves each recorded pair once, in a fixed order
+pymunk's own contact response off (``arbiter.process_collision = False``) and keeps the pairs
+whose hulls touch (its begin and separate callbacks); after ``space.step`` the impact model resolves each recorded pair once, in a fixed order
 (by vehicle id), and its impulses are applied to the bodies at the impact point.
 
 Order inside one engine step (pymunk 7): positions advance with the current velocities, the
@@ -108,12 +108,31 @@ def _ccw(corners: list) -> bool:
 
 
 def _on_touch(arbiter: pymunk.Arbiter, space: pymunk.Space, data: dict) -> None:
-    """pymunk callback (begin and pre_solve): no pymunk response; remember the pair."""
+    """pymunk callback (begin): no pymunk response while the two shapes touch (the flag holds
+    until they separate); count the pair's touching shapes."""
     arbiter.process_collision = False
     try:
         s1, s2 = arbiter.shapes
         i, j = s1.recon_index, s2.recon_index
-        data["touching"].add((i, j) if i < j else (j, i))
+        pair = (i, j) if i < j else (j, i)
+        counts = data["touching"]
+        counts[pair] = counts.get(pair, 0) + 1
+    except Exception as exc:  # pymunk swallows callback exceptions: keep it for after step()
+        data["error"] = exc
+
+
+def _on_separate(arbiter: pymunk.Arbiter, space: pymunk.Space, data: dict) -> None:
+    """pymunk callback (separate, always after a begin): one shape of the pair less touching."""
+    try:
+        s1, s2 = arbiter.shapes
+        i, j = s1.recon_index, s2.recon_index
+        pair = (i, j) if i < j else (j, i)
+        counts = data["touching"]
+        left = counts[pair] - 1
+        if left > 0:
+            counts[pair] = left
+        else:
+            del counts[pair]
     except Exception as exc:  # pymunk swallows callback exceptions: keep it for after step()
         data["error"] = exc
 
@@ -230,9 +249,12 @@ class World:
         self.wheel_history: list[list[dict]] = [
             [self._wheel_record(k, t0, "scene", {})] if self.drives[k] is not None else []
             for k in range(len(entities))]
-        self._touch: dict = {"touching": set(), "error": None}
-        self.space.on_collision(VEHICLE, VEHICLE, begin=_on_touch, pre_solve=_on_touch, data=self._touch)
-        self.space.on_collision(VEHICLE, OBSTACLE, begin=_on_touch, pre_solve=_on_touch, data=self._touch)
+        #: {pair: shapes of the pair touching}: a pair is in it from the step its hulls begin to touch
+        #: to the step they are found apart (pymunk's begin and separate: no callback per step while
+        #: they touch, where a pre_solve callback would cost some 8 us per shape pair and step)
+        self._touch: dict = {"touching": {}, "error": None}
+        self.space.on_collision(VEHICLE, VEHICLE, begin=_on_touch, separate=_on_separate, data=self._touch)
+        self.space.on_collision(VEHICLE, OBSTACLE, begin=_on_touch, separate=_on_separate, data=self._touch)
         self.active: dict[tuple[int, int], ActiveImpact] = {}
         self.separated: dict[tuple[int, int], ActiveImpact] = {}  #: ended, within the rejoin window
         self.resting: dict[tuple[int, int], Any] = {}  #: pairs in a push or resting contact: model state
@@ -371,8 +393,6 @@ class World:
     def step(self, dt: float) -> None:
         """Advance by ``dt`` [s]: the tire phase sets the wheel forces, pymunk moves the bodies,
         then every contact goes through the impact model."""
-        touching = self._touch["touching"]
-        touching.clear()
         self.acted.clear()
         self.clock.t = self.t
         self.tire_phase.apply(dt, self._state if self._fresh else None)
@@ -384,9 +404,10 @@ class World:
             if drive.error is not None:
                 raise SimulationError(f"tire force callback failed: {drive.error}")
         self.t += dt
+        touching = self._touch["touching"]
         if touching or self.active or self.resting:
             self._refresh()  # the participants' state, until an impulse changes a body
-            for pair in sorted(touching | set(self.active) | set(self.resting)):
+            for pair in sorted({*touching, *self.active, *self.resting}):
                 self._resolve(pair, dt)
         if self.separated or self.latched:
             self.settle()
