@@ -84,8 +84,10 @@ def integrate(scene: Scene, *, impact_model: str | Any | None = None, dt_impact:
     world.update_rest(sim.rest_speed, rest_w)
     if plan is not None:
         steps += _run_pre_impact(world, plan, scene, rows, sim.rest_speed, rest_w)
+    horizon = max(dt_free, dt_i)  #: a contact this near in time takes the fine step
+    near = world.near_contact(horizon)
     while world.t < t_max - 1e-12:
-        impact_mode = bool(world.active) or bool(world.resting) or world.near_contact(max(dt_free, dt_i))
+        impact_mode = bool(world.active) or bool(world.resting) or near
         step = dt_i if impact_mode else dt_free
         if not impact_mode and world.t + step > next_out + 1e-12:
             step = max(next_out - world.t, 1e-9)  # land on the output grid
@@ -93,8 +95,9 @@ def integrate(scene: Scene, *, impact_model: str | Any | None = None, dt_impact:
         events_before = world.events
         world.step(step)
         steps += 1
-        _check_finite(world)
-        world.update_rest(sim.rest_speed, rest_w)
+        near = world.after_step(sim.rest_speed, rest_w, horizon)  # rest latched; near: for the next step
+        if near is None:
+            _check_finite(world)  # (raises)
         event = world.events != events_before
         if world.t >= next_out - 1e-9 or event:
             for k in rows:
@@ -136,7 +139,8 @@ def _run_pre_impact(world: World, plan: Plan, scene: Scene, rows: dict[int, list
                 world.drives[k].enabled = world.t >= plan.tires_from[vid] - 1e-12
         world.step(t_next - world.t)
         world.t = t_next  # exactly on the plan's times, as the lone runs of the shooting
-        _check_finite(world)
+        if world.after_step(rest_speed, rest_yaw_rate) is None:  # finite, and the vehicles come to rest latched
+            _check_finite(world)  # (raises)
         touched = sorted({*world.active, *world.resting, *world.separated}) or \
             [tuple(sorted(vehicle_index(world, vid) for vid in i.pair)) for i in world.finished]
         if touched:
@@ -146,7 +150,6 @@ def _run_pre_impact(world: World, plan: Plan, scene: Scene, rows: dict[int, list
             raise SceneError(scene.path, f"vehicles[{first}].pre_impact",
                              f"{a!r} and {b!r} touch at t = {world.t:.3f} s, before first contact (t = 0): their "
                              f"motion before it crosses earlier (check the speeds, steering and durations)")
-        world.update_rest(rest_speed, rest_yaw_rate)
         if t_next in plan.samples:
             for k in rows:
                 rows[k].append(_row(world.t, world.state(k)))

@@ -26,9 +26,10 @@ import math
 import numpy as np
 
 from recon.geometry.kernels import _point_in_ring, _segments_meet, jit, point_segment_distance2
+from recon.simulation.vehicle.kernels import all_finite, rest_candidates
 
 __all__ = ["convex_hull", "pack_outline", "reach", "convex_distance", "outline_distance", "outlines_within", "near_contact",
-           "outlines_apart"]
+           "outlines_apart", "after_step"]
 
 
 @jit
@@ -280,6 +281,27 @@ def near_contact(state: np.ndarray, rows: np.ndarray, radii: np.ndarray, hulls: 
 
 
 @jit
+def after_step(state: np.ndarray, rows: np.ndarray, at_rest: np.ndarray, rest_speed: float, rest_yaw_rate: float,
+               candidates: np.ndarray, radii: np.ndarray, hulls: np.ndarray, hull_counts: np.ndarray,
+               outlines: np.ndarray, counts: np.ndarray, triangles: np.ndarray, tri_circles: np.ndarray,
+               horizon: float, margin: float, need_near: bool) -> tuple[bool, int, bool]:
+    """The engine's checks after a step, in one call: ``(finite, n, near)`` -- whether every
+    number of the state is finite (:func:`~recon.simulation.vehicle.kernels.all_finite`; if not,
+    nothing else is done), the vehicles that may be put to rest
+    (:func:`~recon.simulation.vehicle.kernels.rest_candidates` into ``candidates``, ``n`` of
+    them) and, with ``need_near``, whether a contact could come within ``horizon``
+    (:func:`near_contact` on this state: a caller that puts a vehicle to rest asks again)."""
+    if not all_finite(state):
+        return False, 0, False
+    n = rest_candidates(state, rows, at_rest, rest_speed, rest_yaw_rate, candidates)
+    near = False
+    if need_near:
+        near = near_contact(state, rows, radii, hulls, hull_counts, outlines, counts, triangles, tri_circles, horizon,
+                            margin)
+    return True, n, near
+
+
+@jit
 def outlines_apart(a: np.ndarray, pose_a: tuple, b: np.ndarray, pose_b: tuple, clearance: float) -> bool:
     """Whether two simple outlines (body axes, each placed at its pose ``(x, y, angle)``) are
     more than ``clearance`` [m] apart: no edge of one meets or comes within ``clearance`` of an
@@ -301,10 +323,33 @@ def outlines_apart(a: np.ndarray, pose_a: tuple, b: np.ndarray, pose_b: tuple, c
     if lo_bx > hi_ax + clearance or lo_ax > hi_bx + clearance or lo_by > hi_ay + clearance \
             or lo_ay > hi_by + clearance:
         return True
-    c2 = clearance * clearance
+    # only edges whose box comes within the clearance of the other outline's box can meet it or
+    # come that close (a segment is no nearer than its box); the 1e-9 m beyond the clearance is
+    # far more than the rounding of the distances below, so the pairs left out are never the ones
+    # that decide
+    reach = clearance + 1e-9
+    near_a = np.empty(na, dtype=np.int64)
+    ka = 0
     for i in range(na):
         i2 = i + 1 if i + 1 < na else 0
-        for j in range(nb):
+        if min(pa[i, 0], pa[i2, 0]) <= hi_bx + reach and max(pa[i, 0], pa[i2, 0]) >= lo_bx - reach \
+                and min(pa[i, 1], pa[i2, 1]) <= hi_by + reach and max(pa[i, 1], pa[i2, 1]) >= lo_by - reach:
+            near_a[ka] = i
+            ka += 1
+    near_b = np.empty(nb, dtype=np.int64)
+    kb = 0
+    for j in range(nb):
+        j2 = j + 1 if j + 1 < nb else 0
+        if min(pb[j, 0], pb[j2, 0]) <= hi_ax + reach and max(pb[j, 0], pb[j2, 0]) >= lo_ax - reach \
+                and min(pb[j, 1], pb[j2, 1]) <= hi_ay + reach and max(pb[j, 1], pb[j2, 1]) >= lo_ay - reach:
+            near_b[kb] = j
+            kb += 1
+    c2 = clearance * clearance
+    for r in range(ka):
+        i = near_a[r]
+        i2 = i + 1 if i + 1 < na else 0
+        for q in range(kb):
+            j = near_b[q]
             j2 = j + 1 if j + 1 < nb else 0
             if _segments_meet(pa[i, 0], pa[i, 1], pa[i2, 0], pa[i2, 1], pb[j, 0], pb[j, 1], pb[j2, 0], pb[j2, 1]):
                 return False

@@ -462,6 +462,31 @@ class World:
         if not self._fresh:
             self._refresh()
         n = vk.rest_candidates(self._state, self._rows, self._resting, rest_speed, rest_yaw_rate, self._candidates)
+        self._latch(n)
+
+    def after_step(self, rest_speed: float, rest_yaw_rate: float, horizon: float | None = None) -> bool | None:
+        """The checks after a step, in one compiled call (:func:`recon.simulation.engine.proximity.after_step`):
+        None if a body's state is not finite (nothing else done); else the vehicles that have come
+        to rest are latched (:meth:`update_rest`) and the answer is whether a contact is near
+        within ``horizon`` [s] (:meth:`near_contact`; False without a horizon, and while an impact
+        or a resting contact goes on, when the fine step is taken anyway)."""
+        if not self._fresh:
+            self._refresh()
+        need = horizon is not None and not (self.active or self.resting)
+        finite, n, near = pk.after_step(self._state, self._rows, self._resting, rest_speed, rest_yaw_rate,
+                                        self._candidates, self._radii, self._hulls, self._hull_counts, self._outlines,
+                                        self._outline_counts, self._triangles, self._tri_circles,
+                                        horizon if need else 0.0, NEAR_MARGIN, need)
+        if not finite:
+            return None
+        if n and self._latch(n) and need:
+            near = self.near_contact(horizon)  # type: ignore[arg-type]
+        return near
+
+    def _latch(self, n: int) -> bool:
+        """Put to rest those of the first ``n`` rest candidates that may be (see :meth:`update_rest`);
+        whether any was."""
+        latched = False
         for slot in self._candidates[:n].tolist():
             k = self.vehicle_indices[slot]
             if self.in_contact(k):
@@ -474,6 +499,8 @@ class World:
             body.angular_velocity = 0.0
             row[3:6] = 0.0  # the state read stays the bodies' state
             self._set_rest(k, True)
+            latched = True
+        return latched
 
     def _set_rest(self, index: int, value: bool) -> None:
         self.at_rest[index] = value
