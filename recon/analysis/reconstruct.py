@@ -3,7 +3,9 @@
 A :class:`Problem` is a scene file with ``[[evidence]]`` and ``[unknowns]``
 (:mod:`recon.scene.evidence`). Every trial sets the unknowns by their dotted names on the parsed
 document (:func:`recon.scene.overrides.apply_overrides`), so each trial is validated exactly like
-a hand-written scene, then runs the whole scene and compares the result with the evidence.
+a hand-written scene (what the unknowns change is read and checked again, the rest of the scene
+once per process: :func:`trial_parts`), then runs the whole scene and compares the result with
+the evidence.
 
 * :func:`fit` -- a global, derivative-free search (differential evolution: rest positions are
   discontinuous in the inputs, so gradients alone fail) then a local polish (Nelder-Mead), of
@@ -32,7 +34,7 @@ from recon.scene.evidence import Evidence, Unknown, read_evidence, read_unknowns
 from recon.scene.overrides import apply_overrides, parameter_unit
 
 __all__ = ["Problem", "Trial", "evaluate", "fit", "montecarlo", "diagnose", "few_consistent",
-           "few_samples_advice", "FitResult", "OUTPUTS", "CIRCULAR_OUTPUTS"]
+           "few_samples_advice", "FitResult", "OUTPUTS", "CIRCULAR_OUTPUTS", "trial_parts"]
 
 #: the per-vehicle outputs every trial reports (Monte Carlo distributions, CSV columns);
 #: besides them a trial reports ``ID.at_rest`` (whether the end state is a rest)
@@ -108,10 +110,13 @@ class Problem:
         return run
 
     def scene(self, values: dict):  # type: ignore[no-untyped-def]
-        """The validated scene for these values of the unknowns."""
+        """The validated scene for these values of the unknowns: the scene a fresh read of the
+        document with them set gives, with the same checks and messages, but only the parts
+        they change read and checked again (:func:`trial_parts`)."""
         from recon.scene.toml_loader import scene_from_dict
 
-        return scene_from_dict(self.document(values), self.path)
+        data, cache = trial_parts(self)
+        return scene_from_dict(apply_overrides(data, values, self.path, share=True), self.path, cache=cache)
 
     @property
     def impact_model_name(self) -> str:
@@ -132,6 +137,30 @@ class Problem:
         if self.impact_model is None:
             return simulate(self.scene(values))
         return simulate(self.scene(values), impact_model=self.impact_model)
+
+
+#: this process's trials: per problem (path and digest), its document and the scene cache its
+#: trials share (a worker unpickles a new Problem with every task: the cache outlives it)
+_TRIAL_PARTS: dict[tuple[str, str], tuple[dict, Any]] = {}
+#: problems whose trial parts one process keeps at most (the oldest is dropped)
+_TRIAL_PARTS_KEPT = 4
+
+
+def trial_parts(problem: Problem) -> tuple[dict, Any]:
+    """``(document, cache)`` for the trials of ``problem`` in this process: the first document
+    seen for it (equal to ``problem.data``: its parts are the objects the cache knows) and the
+    :class:`~recon.scene.toml_loader.SceneCache` of its trials. The static parts of the scene --
+    outlines, zones, obstacles, vehicle files, meshes -- are so read once per process; what an
+    unknown changes is read and checked again in every trial."""
+    from recon.scene.toml_loader import SceneCache
+
+    key = (problem.path, problem.sha256)
+    known = _TRIAL_PARTS.get(key)
+    if known is None or (known[0] is not problem.data and known[0] != problem.data):
+        if len(_TRIAL_PARTS) >= _TRIAL_PARTS_KEPT:
+            del _TRIAL_PARTS[next(iter(_TRIAL_PARTS))]
+        known = _TRIAL_PARTS[key] = (problem.data, SceneCache())
+    return known
 
 
 def _source_text(path: str | Path, sha256: str) -> str:

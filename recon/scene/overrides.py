@@ -169,7 +169,8 @@ def _where(trail: Sequence[str]) -> str:
     return ".".join(trail) if trail else "the document"
 
 
-def apply_overrides(data: Mapping[str, Any], overrides: Mapping[str, object], path: str) -> dict:
+def apply_overrides(data: Mapping[str, Any], overrides: Mapping[str, object], path: str, *,
+                    share: bool = False) -> dict:
     """A deep copy of a parsed scene document with values set by dotted name.
 
     Parameters
@@ -181,6 +182,12 @@ def apply_overrides(data: Mapping[str, Any], overrides: Mapping[str, object], pa
         Values are plain TOML-like data (int, float, bool, str, list, dict).
     path : str
         The scene file, for messages.
+    share : bool
+        Copy only the tables and arrays on the way to each name set (copy on write): every part
+        the names do not reach is the very object of ``data``, shared. A fit's or Monte Carlo's
+        trials use this, so that :func:`~recon.scene.toml_loader.scene_from_dict` with a
+        :class:`~recon.scene.toml_loader.SceneCache` reads again only the parts that changed
+        (``data`` must then not be changed in place while such copies live).
 
     Returns
     -------
@@ -201,19 +208,21 @@ def apply_overrides(data: Mapping[str, Any], overrides: Mapping[str, object], pa
     >>> apply_overrides(doc, {"vehicles.a.speed": 12.5, "impact.dt": 0.002}, "x.toml")["vehicles"][0]
     {'id': 'a', 'speed': 12.5}
     """
-    out = copy.deepcopy(dict(data))
+    out = dict(data) if share else copy.deepcopy(dict(data))
     for name, value in overrides.items():
-        _set(out, name, copy.deepcopy(value), str(path))
+        _set(out, name, copy.deepcopy(value), str(path), cow=share)
     return out
 
 
-def _set(doc: dict, name: str, value: object, path: str, styled: Any = None) -> F.Field | None:
+def _set(doc: dict, name: str, value: object, path: str, styled: Any = None, cow: bool = False) -> F.Field | None:
     """Set one dotted name in ``doc`` (in place), checking each step against :data:`_SCHEMA`.
 
     ``doc`` may be any nest of dicts and lists, a tomlkit document too. ``styled(old, value,
     field)``, when given, makes the value written from the one there before (None if absent) and
     the declared field (None for a free key): :mod:`recon.scene.toml_edit` keeps a unit string's
-    unit with it. Returns the declared field that was set (None for a free key or a whole table).
+    unit with it. With ``cow`` every table and array on the way is replaced by a shallow copy
+    before it is changed (``doc`` itself must be a copy already). Returns the declared field
+    that was set (None for a free key or a whole table).
     """
     def written(old: object, field: Any) -> object:
         return value if styled is None else styled(old, value, field if isinstance(field, F.Field) else None)
@@ -261,6 +270,10 @@ def _set(doc: dict, name: str, value: object, path: str, styled: Any = None) -> 
                 raise SceneError(path, field, f"give a key of {_where(trail)}, e.g. {name}.KEY")
             if not isinstance(entry, dict):
                 raise SceneError(path, field, f"{_where(trail)} is {_a(entry)}, not a table")
+            if cow:  # the array and the entry, copied (the other entries shared)
+                at = next(n for n, item in enumerate(items) if item is entry)
+                node[key] = items = list(items)
+                items[at] = entry = dict(entry)
             node, schema = entry, sub.item
             continue
         child = node.get(key)
@@ -271,12 +284,19 @@ def _set(doc: dict, name: str, value: object, path: str, styled: Any = None) -> 
                     raise SceneError(path, field, f"{_where(trail)} is {what}, not an array to index")
                 _index(child, k, path, field, _where(trail))
                 trail[-1] += f"[{k}]"
+                if cow:
+                    copied = list(child)
+                    if depth == 0:
+                        node[key] = copied
+                    else:
+                        outer[indices[depth - 1]] = copied
+                    child = copied
                 if depth == len(indices) - 1:
                     if not final:
                         raise SceneError(path, field, f"{_where(trail)} is an array element, not a table")
                     child[k] = written(child[k], sub)
                     return sub if isinstance(sub, F.Field) else None
-                child = child[k]
+                outer, child = child, child[k]
         if sub is None or isinstance(sub, F.Field):
             raise SceneError(path, field, f"{_where(trail)} is a value, not a table")
         if child is None:
@@ -285,6 +305,8 @@ def _set(doc: dict, name: str, value: object, path: str, styled: Any = None) -> 
         elif not isinstance(child, dict):
             raise SceneError(path, field, f"{_where(trail)} is {_a(child)} "
                                           f"({show(child)}), not a table; set {_where(trail)} itself")
+        elif cow:
+            node[key] = child = dict(child)
         node = child
         schema = sub.table if isinstance(sub, _Wheels) else sub
         i += 1

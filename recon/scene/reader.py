@@ -190,21 +190,25 @@ def read_number(doc: Doc, key: str, value: object, f: Field, name: str | None = 
                 reason = (f"must be a number ({_unit_text(unit)}), or a string of a number and a unit such as "
                           f'"{_example(f, unit)}", got string {show(value)}')
             raise SceneError(path, where, reason) from None
-        shown = f'"{" ".join(value.split())}" ({_with_unit(number, unit)})'
     elif type(value) in (int, float):
         try:
             number = float(value)  # type: ignore[arg-type]
         except OverflowError:
             number = math.inf
-        shown = show(value)
     else:
         raise SceneError(path, where, f"must be a number, got {type_name(value)} {show(value)}")
+
+    def shown() -> str:  # (only for a message: most numbers are fine)
+        if type(value) is str:
+            return f'"{" ".join(value.split())}" ({_with_unit(number, unit)})'
+        return show(value)
+
     if not math.isfinite(number):
-        raise SceneError(path, where, f"must be a finite number, got {shown}")
+        raise SceneError(path, where, f"must be a finite number, got {shown()}")
     reason = bound_violation(number, f)
     if reason:
         hint = _unit_hint(value, number, f, key, unit) if type(value) is not str else ""
-        raise SceneError(path, where, f"{reason}, got {shown}{hint}")
+        raise SceneError(path, where, f"{reason}, got {shown()}{hint}")
     return number
 
 
@@ -229,13 +233,20 @@ def bound_violation(number: float, f: Field, values: Mapping[str, Any] | None = 
         if isinstance(bound, str):
             if values is None or values.get(bound) is None:
                 continue
-            limit_value, text = float(values[bound]), f"{bound} ({_with_unit(float(values[bound]), f.unit)})"
+            limit_value = float(values[bound])
         else:
-            limit_value, text = float(bound), limit(float(bound))
-        broken = {"gt": not number > limit_value, "ge": not number >= limit_value,
-                  "lt": not number < limit_value, "le": not number <= limit_value}[op]
+            limit_value = float(bound)
+        if op == "gt":
+            broken = not number > limit_value
+        elif op == "ge":
+            broken = not number >= limit_value
+        elif op == "lt":
+            broken = not number < limit_value
+        else:
+            broken = not number <= limit_value
         if broken:
             sign = {"gt": ">", "ge": ">=", "lt": "<", "le": "<="}[op]
+            text = f"{bound} ({_with_unit(limit_value, f.unit)})" if isinstance(bound, str) else limit(limit_value)
             return f"must be {sign} {text}"
     if f.abs_le is not None and not abs(number) <= f.abs_le:
         return f"must be between {limit(-f.abs_le)} and {limit(f.abs_le)}"

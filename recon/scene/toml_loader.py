@@ -58,7 +58,7 @@ from recon.scene.model import (
 from recon.scene.plausibility import estimate_yaw_inertia, vehicle_warnings
 from recon.scene.reader import Doc, Origin, did_you_mean, finish_table, limit, read_table, show, type_name
 
-__all__ = ["load_scene", "scene_from_dict"]
+__all__ = ["load_scene", "scene_from_dict", "SceneCache"]
 
 Point = tuple[float, float]
 
@@ -73,6 +73,84 @@ SIZE_TOLERANCE = 0.05
 MESH_SIZE_TOLERANCE = SIZE_TOLERANCE
 #: vehicle files larger than this are refused [bytes]
 MAX_VEHICLE_FILE_BYTES = 1024 * 1024
+
+
+# --------------------------------------------------------------------------- the parts read before
+
+
+class SceneCache:
+    """What :func:`scene_from_dict` read and checked in documents before, for the next one.
+
+    A fit or Monte Carlo study validates one document per trial, each the problem's document
+    with the unknowns set (:func:`recon.scene.overrides.apply_overrides` with ``share=True``:
+    the parts no unknown reaches are the very objects of the problem's document). With a cache,
+    ``scene_from_dict`` reads again only the parts that are other objects than last time (the
+    tables an unknown changed, with every check a hand-written scene gets, and the same
+    messages), runs again only the checks between tables whose inputs changed (overlaps,
+    placement, obstacles, the contact configuration), and reads each vehicle file and mesh once
+    (again if the file changes on disk). The scene is the one a fresh read gives
+    (``tests/test_trial_scenes.py``).
+
+    A part is recognised by identity: a document given with a cache must not be changed in
+    place afterwards.
+    """
+
+    def __init__(self) -> None:
+        self._parts: dict[object, tuple[tuple, object, object]] = {}
+        self._values: dict[str, tuple[object, object]] = {}
+        self._files: dict[tuple, object] = {}
+
+    def part(self, key: object, sources: tuple, build, inputs: object = None):  # type: ignore[no-untyped-def]
+        """``build()``, or what it gave last time for ``key`` if every one of ``sources`` (parts
+        of the document) is the object it was then and ``inputs`` equal the inputs then."""
+        hit = self._parts.get(key)
+        if hit is not None and len(hit[0]) == len(sources) and all(a is b for a, b in zip(hit[0], sources)) \
+                and hit[2] == inputs:
+            return hit[1]
+        value = build()
+        self._parts[key] = (sources, value, inputs)
+        return value
+
+    def value(self, key: str, inputs: object, compute):  # type: ignore[no-untyped-def]
+        """``compute()`` (a function of ``inputs`` alone), or what it gave last time for ``key`` if
+        ``inputs`` equal the inputs then; a check that raises is run again (nothing is kept)."""
+        known = self._values.get(key)
+        if known is not None and known[0] == inputs:
+            return known[1]
+        out = compute()
+        self._values[key] = (inputs, out)
+        return out
+
+    def file(self, kind: str, path: Path, params: tuple, read):  # type: ignore[no-untyped-def]
+        """``read()`` of a file, once while the file stays as it was (its stat) for these ``params``."""
+        try:
+            info = os.stat(path)
+            stamp: tuple | None = (info.st_ino, info.st_size, info.st_mtime_ns)
+        except OSError:
+            stamp = None  # the read says why
+        key = (kind, str(path), params, stamp)
+        if stamp is not None and key in self._files:
+            return self._files[key]
+        value = read()
+        if stamp is not None:
+            self._files[key] = value
+        return value
+
+
+class _NoCache(SceneCache):
+    """Every part read and every check run (a plain :func:`scene_from_dict`)."""
+
+    def part(self, key, sources, build, inputs=None):  # type: ignore[no-untyped-def]
+        return build()
+
+    def value(self, key, inputs, compute):  # type: ignore[no-untyped-def]
+        return compute()
+
+    def file(self, kind, path, params, read):  # type: ignore[no-untyped-def]
+        return read()
+
+
+_NO_CACHE = _NoCache()
 
 
 # --------------------------------------------------------------------------- tables
@@ -239,7 +317,7 @@ def _outline(t: Doc, points: list[Point] | None) -> tuple[Point, ...]:
     return tuple(points)
 
 
-def _mesh(t: Doc, v: Mapping[str, Any]) -> tuple[tuple[Point, ...], dict[str, str]]:
+def _mesh(t: Doc, v: Mapping[str, Any], cache: SceneCache = _NO_CACHE) -> tuple[tuple[Point, ...], dict[str, str]]:
     """The outline from ``mesh`` (the footprint of a mesh file, see :mod:`recon.scene.mesh`) and
     ``{mesh as recorded: sha256 of the file}``; ``((), {})`` without.
 
@@ -256,17 +334,23 @@ def _mesh(t: Doc, v: Mapping[str, Any]) -> tuple[tuple[Point, ...], dict[str, st
     recorded = os.path.normpath(os.path.relpath(base, Path(t.path).parent) + "/" + written) \
         if t.file("mesh") != t.path else written
     units = v["mesh_units"]
-    try:
-        data = read_mesh_file(path)  # read once: the digest is of the bytes the footprint comes from
-        outline = mesh_footprint(path, units=units, up_axis=v["mesh_up_axis"], forward_axis=v["mesh_forward_axis"],
-                                 cg=v["mesh_cg"], data=data)
-    except MeshError as err:
-        raise t.error(err.field, err.reason) from None
+
+    def footprint() -> tuple[tuple[Point, ...], str]:
+        try:
+            data = read_mesh_file(path)  # read once: the digest is of the bytes the footprint comes from
+            outline = mesh_footprint(path, units=units, up_axis=v["mesh_up_axis"],
+                                     forward_axis=v["mesh_forward_axis"], cg=v["mesh_cg"], data=data)
+        except MeshError as err:
+            raise t.error(err.field, err.reason) from None
+        return outline, hashlib.sha256(data).hexdigest()
+
+    cg = None if v["mesh_cg"] is None else tuple(v["mesh_cg"])
+    outline, digest = cache.file("mesh", path, (units, v["mesh_up_axis"], v["mesh_forward_axis"], cg), footprint)
     xmin, ymin, xmax, ymax = geo.bounding_box(outline)
     if not max(xmax - xmin, ymax - ymin) <= F.MAX_LENGTH:
         raise t.error("mesh", f"its footprint is {xmax - xmin:g} x {ymax - ymin:g} m, more than "
                       f"{limit(F.MAX_LENGTH)} m: check mesh_units (now {units!r})")
-    return outline, {recorded: hashlib.sha256(data).hexdigest()}
+    return outline, {recorded: digest}
 
 
 def _size(t: Doc, v: dict[str, Any], key: str, shape: tuple[Point, ...], source: str,
@@ -387,11 +471,16 @@ def _chassis(t: Doc, v: dict[str, Any]) -> Chassis | None:
     )
 
 
-def _vehicle_file(doc: Doc, t: Doc, written: object) -> tuple[dict, Origin, dict[str, str]]:
+def _vehicle_file(doc: Doc, t: Doc, written: object, cache: SceneCache = _NO_CACHE,
+                  ) -> tuple[dict, Origin, dict[str, str]]:
     """The ``[vehicle]`` table of a vehicle file (``use = "..."``), its origin and ``{use: sha256}``."""
     if not isinstance(written, str) or not written.strip():
         raise t.error("use", f"must be a vehicle file name (a string), got {type_name(written)} {show(written)}")
     path = Path(doc.path).parent / written
+    return cache.file("vehicle", path, (written,), lambda: _read_vehicle_file(t, path, written))
+
+
+def _read_vehicle_file(t: Doc, path: Path, written: str) -> tuple[dict, Origin, dict[str, str]]:
     name = str(path)
     try:
         raw = read_regular_file(path, MAX_VEHICLE_FILE_BYTES)
@@ -416,14 +505,15 @@ def _vehicle_file(doc: Doc, t: Doc, written: object) -> tuple[dict, Origin, dict
     return table, Origin(name, "vehicle"), {written: hashlib.sha256(raw).hexdigest()}
 
 
-def _read_vehicle(doc: Doc, index: int, raw: object, warnings: list[str]) -> _Draft:
+def _read_vehicle(doc: Doc, index: int, raw: object, warnings: list[str], cache: SceneCache = _NO_CACHE) -> _Draft:
     """One ``[[vehicles]]`` entry (with the keys of its vehicle file, if it uses one)."""
     t = _entry(doc, "vehicles", index, raw)
     t.check_keys(F.VEHICLES.keys, F.VEHICLES)
     inputs: dict[str, str] = {}
     sources = {k: "scene" for k in t.data}
     if t.has("use"):
-        table, origin, inputs = _vehicle_file(doc, t, t.data["use"])
+        table, origin, inputs = _vehicle_file(doc, t, t.data["use"], cache)
+        inputs = dict(inputs)
         merged = dict(table)
         merged.update(t.data)
         sources = {**{k: str(t.data["use"]) for k in table}, **sources}
@@ -435,7 +525,7 @@ def _read_vehicle(doc: Doc, index: int, raw: object, warnings: list[str]) -> _Dr
     velocity = v["velocity"]
     if velocity is not None and not math.hypot(*velocity) <= 100.0:
         raise t.error("velocity", f"speed must be <= 100 m/s, got {math.hypot(*velocity):g}")
-    shape, mesh_inputs = _mesh(t, v)
+    shape, mesh_inputs = _mesh(t, v, cache)
     inputs.update(mesh_inputs)
     explicit = _outline(t, v["outline"])
     source = "mesh footprint" if shape else "outline"
@@ -478,7 +568,7 @@ def _read_vehicle(doc: Doc, index: int, raw: object, warnings: list[str]) -> _Dr
     )
 
 
-def _read_vehicles(doc: Doc, warnings: list[str]) -> list[_Draft]:
+def _read_vehicles(doc: Doc, warnings: list[str], cache: SceneCache = _NO_CACHE) -> list[_Draft]:
     """All ``[[vehicles]]``: at least one, ids unique."""
     raw = doc.data.get("vehicles")
     if raw is None:
@@ -487,7 +577,16 @@ def _read_vehicles(doc: Doc, warnings: list[str]) -> list[_Draft]:
         raise doc.error("vehicles", f"must be an array of tables [[vehicles]], got {type_name(raw)}")
     if not raw:
         raise doc.error("vehicles", "must list at least one vehicle")
-    drafts = [_read_vehicle(doc, i, v, warnings) for i, v in enumerate(raw)]
+
+    def read(i: int, v: object) -> tuple[_Draft, list[str]]:
+        own: list[str] = []  # the warnings of this vehicle's values, in order
+        return _read_vehicle(doc, i, v, own, cache), own
+
+    drafts = []
+    for i, v in enumerate(raw):
+        draft, own = cache.part(("vehicles", i), (v,), lambda: read(i, v), doc.path)
+        warnings.extend(own)
+        drafts.append(draft)
     seen: dict[str, int] = {}
     for i, draft in enumerate(drafts):
         if draft.id in seen:
@@ -596,6 +695,16 @@ def _place(doc: Doc, placement: Placement | None, drafts: Sequence[_Draft]) -> d
     return {placement.striking: pose}
 
 
+def _placing(path: str, placement: Placement | None, drafts: Sequence[_Draft]) -> tuple | None:
+    """What :func:`_place` reads (its answer or its error is a function of these alone)."""
+    if placement is None:
+        return None
+    by_id = {d.id: d for d in drafts}
+    striking, struck = by_id[placement.striking], by_id[placement.struck]
+    return (path, placement, striking.body_outline, struck.body_outline, struck.position, struck.heading_deg,
+            struck.table.has("position"), struck.table.has("heading_deg"))
+
+
 def _velocity(draft: _Draft, heading_deg: float) -> Point:
     """Initial CG velocity: given, or ``speed`` along the heading."""
     if draft.velocity is not None:
@@ -651,7 +760,22 @@ def _check_overlaps(path: str, vehicles: Sequence[VehicleSpec], placement: Place
 CONTACT_GAP = 1e-3
 
 
-def _check_contact_configuration(path: str, vehicles: Sequence[VehicleSpec], obstacles: Sequence[Obstacle]) -> None:
+def _contact_gaps(vehicles: Sequence[VehicleSpec], obstacles: Sequence[Obstacle]) -> dict[str, list]:
+    """``{id: [(distance [m], other id), ...] nearest first}`` of each vehicle with ``pre_impact``
+    to every other vehicle and obstacle at t = 0."""
+    from shapely import distance as shapely_distance
+
+    if not any(v.pre_impact is not None for v in vehicles):
+        return {}
+    worlds = {v.id: Polygon(geo.to_world(v.outline, v.position, v.heading_deg)) for v in vehicles}
+    worlds.update({o.id: Polygon(o.outline) for o in obstacles})
+    return {v.id: sorted((float(shapely_distance(worlds[v.id], g)), other) for other, g in worlds.items()
+                         if other != v.id)
+            for v in vehicles if v.pre_impact is not None}
+
+
+def _check_contact_configuration(path: str, vehicles: Sequence[VehicleSpec], obstacles: Sequence[Obstacle],
+                                 gaps: dict[str, list] | None = None) -> None:
     """A vehicle with ``pre_impact`` touches another vehicle or an obstacle at t = 0 (first contact).
 
     The pre-impact motion is computed backwards from the contact, so the scene must give the
@@ -659,19 +783,16 @@ def _check_contact_configuration(path: str, vehicles: Sequence[VehicleSpec], obs
     Its contact pose and speed are matched; the sideslip and yaw rate at contact follow from the
     driving before it, so the scene's velocity must lie along the heading and its yaw rate be 0.
     """
-    from shapely import distance as shapely_distance
-
-    worlds = {v.id: Polygon(geo.to_world(v.outline, v.position, v.heading_deg)) for v in vehicles}
-    worlds.update({o.id: Polygon(o.outline) for o in obstacles})
+    nearest = _contact_gaps(vehicles, obstacles) if gaps is None else gaps
     for i, v in enumerate(vehicles):
         if v.pre_impact is None:
             continue
-        gaps = sorted((float(shapely_distance(worlds[v.id], g)), other) for other, g in worlds.items() if other != v.id)
-        if not gaps or gaps[0][0] > CONTACT_GAP:
-            nearest = f"; it is {gaps[0][0]:.3g} m from the nearest, {gaps[0][1]!r}" if gaps else ""
+        gaps_of = nearest[v.id]
+        if not gaps_of or gaps_of[0][0] > CONTACT_GAP:
+            closest = f"; it is {gaps_of[0][0]:.3g} m from the nearest, {gaps_of[0][1]!r}" if gaps_of else ""
             raise SceneError(path, f"vehicles[{i}].pre_impact",
                              "needs a contact configuration: the vehicle must touch another vehicle or an obstacle "
-                             "at t = 0 (first contact), set by [placement] or by positions" + nearest)
+                             "at t = 0 (first contact), set by [placement] or by positions" + closest)
         heading = math.radians(v.heading_deg)
         lateral = -math.sin(heading) * v.velocity[0] + math.cos(heading) * v.velocity[1]
         if abs(lateral) > 1e-6 * max(v.speed, 1.0):
@@ -702,7 +823,7 @@ def _responds(pre: PreImpact) -> bool:
 # --------------------------------------------------------------------------- public
 
 
-def scene_from_dict(data: dict[str, Any], path: str = "<scene>") -> Scene:
+def scene_from_dict(data: dict[str, Any], path: str = "<scene>", *, cache: SceneCache | None = None) -> Scene:
     """Validate a parsed scene document and resolve it into a :class:`Scene`.
 
     Parameters
@@ -712,6 +833,9 @@ def scene_from_dict(data: dict[str, Any], path: str = "<scene>") -> Scene:
     path : str, optional
         Name used in error messages and stored as ``Scene.path``; relative file names in the
         scene (``use``, ``mesh``) start at its folder.
+    cache : SceneCache, optional
+        The parts of the documents read before with it (:class:`SceneCache`): only what
+        changed is read and checked again; the scene is the same.
 
     Returns
     -------
@@ -742,19 +866,24 @@ def scene_from_dict(data: dict[str, Any], path: str = "<scene>") -> Scene:
     doc.check_keys(tuple(t.path for t in F.TOP))
     if "scene" not in data:
         raise doc.error("scene", "missing: give a [scene] table with a name")
+    parts = _NO_CACHE if cache is None else cache
     warnings: list[str] = []
-    head = read_table(_sub(doc, "scene"), F.SCENE)
-    impact = _read_impact(doc)
-    simulation = _read_simulation(doc)
-    road = _read_road(doc)
-    drafts = _read_vehicles(doc, warnings)
-    placement = _read_placement(doc, drafts)
-    placed = _place(doc, placement, drafts)
+    head = parts.part("scene", (data["scene"],), lambda: read_table(_sub(doc, "scene"), F.SCENE), path)
+    impact = parts.part("impact", (data.get("impact"),), lambda: _read_impact(doc), path)
+    simulation = parts.part("simulation", (data.get("simulation"),), lambda: _read_simulation(doc), path)
+    road = parts.part("road", (data.get("road"),), lambda: _read_road(doc), path)
+    drafts = _read_vehicles(doc, warnings, parts)
+    placement = parts.part("placement", (data.get("placement"),), lambda: _read_placement(doc, drafts),
+                           (path, tuple(d.id for d in drafts)))
+    placed = parts.value("placed", _placing(path, placement, drafts), lambda: _place(doc, placement, drafts))
     vehicles = tuple(_build(d, placed) for d in drafts)
-    _check_overlaps(path, vehicles, placement)
-    obstacles = _read_obstacles(doc)
-    _check_obstacles(path, vehicles, obstacles)
-    _check_contact_configuration(path, vehicles, obstacles)
+    poses = tuple((v.id, v.outline, v.position, v.heading_deg) for v in vehicles)
+    parts.value("overlaps", (path, poses, placement), lambda: _check_overlaps(path, vehicles, placement))
+    obstacles = parts.part("obstacles", (data.get("obstacles"),), lambda: _read_obstacles(doc), path)
+    parts.value("obstacles", (path, poses, obstacles), lambda: _check_obstacles(path, vehicles, obstacles))
+    phases = tuple(v.pre_impact is not None for v in vehicles)
+    gaps = parts.value("gaps", (poses, phases, obstacles), lambda: _contact_gaps(vehicles, obstacles))
+    _check_contact_configuration(path, vehicles, obstacles, gaps)
     evidence = read_evidence(data, path, [v.id for v in vehicles], {v.id: v.outline for v in vehicles})
     unknowns = read_unknowns(data, path)
     for i, (draft, vehicle) in enumerate(zip(drafts, vehicles)):
