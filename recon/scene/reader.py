@@ -20,6 +20,7 @@ implausible in SI but plausible in a usual unit of the field (:attr:`~recon.scen
 from __future__ import annotations
 
 import difflib
+import functools
 import json
 import math
 import re
@@ -43,6 +44,13 @@ _TOML_TYPES: dict[type, str] = {bool: "boolean", int: "integer", float: "float",
 
 def key_text(key: str) -> str:
     """A key as it would be written in TOML: bare if possible, else quoted (one line)."""
+    if type(key) is str and len(key) <= 64:
+        return _key_text(key)  # (the schema's keys, over and over)
+    return key if re.fullmatch(r"[A-Za-z0-9_-]+", key) else json.dumps(key)
+
+
+@functools.lru_cache(maxsize=2048)
+def _key_text(key: str) -> str:
     return key if re.fullmatch(r"[A-Za-z0-9_-]+", key) else json.dumps(key)
 
 
@@ -176,8 +184,6 @@ def read_number(doc: Doc, key: str, value: object, f: Field, name: str | None = 
 
     ``name`` is the field name in messages (default: the key's); ``unit`` overrides ``f.unit``.
     """
-    where = name or doc.field(key)
-    path = doc.file(key)
     unit = f.unit if unit is None else unit
     if type(value) is str:
         from recon.scene.quantity import QuantityError, parse_quantity
@@ -189,14 +195,15 @@ def read_number(doc: Doc, key: str, value: object, f: Field, name: str | None = 
             if reason.startswith("must be"):
                 reason = (f"must be a number ({_unit_text(unit)}), or a string of a number and a unit such as "
                           f'"{_example(f, unit)}", got string {show(value)}')
-            raise SceneError(path, where, reason) from None
+            raise SceneError(doc.file(key), name or doc.field(key), reason) from None
     elif type(value) in (int, float):
         try:
             number = float(value)  # type: ignore[arg-type]
         except OverflowError:
             number = math.inf
     else:
-        raise SceneError(path, where, f"must be a number, got {type_name(value)} {show(value)}")
+        raise SceneError(doc.file(key), name or doc.field(key),
+                         f"must be a number, got {type_name(value)} {show(value)}")
 
     def shown() -> str:  # (only for a message: most numbers are fine)
         if type(value) is str:
@@ -204,11 +211,11 @@ def read_number(doc: Doc, key: str, value: object, f: Field, name: str | None = 
         return show(value)
 
     if not math.isfinite(number):
-        raise SceneError(path, where, f"must be a finite number, got {shown()}")
+        raise SceneError(doc.file(key), name or doc.field(key), f"must be a finite number, got {shown()}")
     reason = bound_violation(number, f)
     if reason:
         hint = _unit_hint(value, number, f, key, unit) if type(value) is not str else ""
-        raise SceneError(path, where, f"{reason}, got {shown()}{hint}")
+        raise SceneError(doc.file(key), name or doc.field(key), f"{reason}, got {shown()}{hint}")
     return number
 
 
