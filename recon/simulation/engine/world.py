@@ -15,6 +15,7 @@ velocities -- the symplectic Euler of the paper's Eqs. (12)-(13).
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass, field
 from typing import Any
@@ -105,6 +106,23 @@ class ActiveImpact:
 def _ccw(corners: list) -> bool:
     (ax, ay), (bx, by), (cx, cy) = corners
     return (bx - ax) * (cy - ay) - (by - ay) * (cx - ax) >= 0.0
+
+
+def obstacle_triangles(outline) -> tuple:  # type: ignore[no-untyped-def]
+    """An obstacle's outline (global frame) as the counter-clockwise triangles of its constrained
+    Delaunay triangulation: the shapes of its broad phase. Computed once per outline and process
+    (a study's trials share their obstacles)."""
+    return _triangles(tuple((float(x), float(y)) for x, y in outline))
+
+
+@functools.lru_cache(maxsize=64)
+def _triangles(outline: tuple) -> tuple:
+    polygon = shapely.polygons(as_outline(outline))
+    out = []
+    for triangle in shapely.get_parts(shapely.constrained_delaunay_triangles(polygon)):
+        corners = [tuple(c) for c in np.asarray(triangle.exterior.coords)[:3]]
+        out.append(tuple(corners if _ccw(corners) else corners[::-1]))
+    return tuple(out)
 
 
 def _on_touch(arbiter: pymunk.Arbiter, space: pymunk.Space, data: dict) -> None:
@@ -210,11 +228,9 @@ class World:
             outline = as_outline(spec.outline)
             if isinstance(spec, Obstacle):
                 body = self.space.static_body
-                polygon = shapely.polygons(outline)
-                for triangle in shapely.get_parts(shapely.constrained_delaunay_triangles(polygon)):
-                    corners = [tuple(c) for c in np.asarray(triangle.exterior.coords)[:3]]
-                    triangles.append(corners if _ccw(corners) else corners[::-1])
-                    shape = pymunk.Poly(body, corners)
+                for corners in obstacle_triangles(spec.outline):
+                    triangles.append(list(corners))
+                    shape = pymunk.Poly(body, list(corners))
                     shape.collision_type = OBSTACLE
                     shape.recon_index = index
                     self.space.add(shape)
@@ -240,6 +256,9 @@ class World:
             self.drives.append(drive)
             self.radii.append(float(np.sqrt((outline ** 2).sum(axis=1)).max()))
         self.at_rest = list(self.obstacle)  # obstacles are always at rest
+        #: each body's mass and yaw inertia as pymunk keeps them (they never change)
+        self._masses = [math.inf if self.obstacle[k] else b.mass for k, b in enumerate(self.bodies)]
+        self._moments = [math.inf if self.obstacle[k] else b.moment for k, b in enumerate(self.bodies)]
         self._bind_state(triangles)
         self.tire_phase.bind(self._row_of)
         self._seam_drives = [d for d in self.drives if d is not None and d.phase is None]
@@ -292,7 +311,7 @@ class World:
             position, velocity = np.array(tuple(body.position)), np.array(tuple(body.velocity))
             angle, w = body.angle, body.angular_velocity
         return Participant(
-            id=spec.id, mass=body.mass, yaw_inertia=body.moment, stiffness=spec.stiffness,
+            id=spec.id, mass=self._masses[index], yaw_inertia=self._moments[index], stiffness=spec.stiffness,
             position=position, angle=angle, velocity=velocity, yaw_rate=w, outline=self.outlines[index],
         )
 
@@ -711,8 +730,7 @@ class World:
     def _step_record(self, pair: tuple[int, int], result: Any, dt: float, impulse: np.ndarray,
                      normal_work: float, speeds: tuple | None = None) -> StepRecord:
         """One applied impact step for the report (recon.result.impact_report)."""
-        poses = tuple((0.0, 0.0, 0.0) if self.obstacle[k] else
-                      (self.bodies[k].position.x, self.bodies[k].position.y, self.bodies[k].angle) for k in pair)
+        poses = tuple((0.0, 0.0, 0.0) if self.obstacle[k] else self._pose(k) for k in pair)
         point = None if result.point is None else (float(result.point[0]), float(result.point[1]))
         return StepRecord(t=self.t, dt=dt, impulse=(float(impulse[0]), float(impulse[1])), point=point,
                           normal=step_normal(result), normal_work=normal_work,
@@ -753,10 +771,16 @@ class World:
             if self.obstacle[k]:
                 poses.append((self.entities[k].id, 0.0, 0.0, 0.0, self.outlines[k]))
             else:
-                b = self.bodies[k]
-                x, y = b.position
-                poses.append((self.entities[k].id, x, y, b.angle, self.outlines[k]))
+                x, y, angle = self._pose(k)
+                poses.append((self.entities[k].id, x, y, angle, self.outlines[k]))
         return self.t, result.point, result.plane_angle, result.interfaces, poses
+
+    def _pose(self, k: int) -> tuple[float, float, float]:
+        """``(x, y, angle)`` of vehicle ``k`` now (one read of every body while none changes)."""
+        if not self._fresh:
+            self._refresh()
+        angle, x, y = self._state[self._row_of_index[k], :3].tolist()
+        return x, y, angle
 
     def _end(self, pair: tuple[int, int], impact: ActiveImpact, ended_by: str, latch: bool) -> None:
         """The pair separated (or the guard fired): free the bodies, apply damage on the first end.
