@@ -29,7 +29,7 @@ from typing import Any
 from recon.errors import ReconError
 from recon.plumbing.forking import start_method
 
-__all__ = ["Failed", "run_all", "default_workers", "start_method", "pool_context"]
+__all__ = ["Failed", "run_all", "default_workers", "start_method", "pool_context", "WorkerPool"]
 
 
 @dataclass(frozen=True)
@@ -51,14 +51,48 @@ def _safe(fn: Callable, task: Any) -> Any:
         return Failed(f"{type(exc).__name__}: {str(exc).splitlines()[0] if str(exc) else ''}")
 
 
+class WorkerPool:
+    """A process pool that several :func:`run_all` calls share (``pool=``): a fit's generations
+    run on the same workers, which keep their loaded kernels and their trials' scene parts,
+    instead of forking new ones for every generation. ``with WorkerPool(n) as pool:``; a pool
+    whose worker died is replaced on the next call."""
+
+    def __init__(self, workers: int) -> None:
+        self.workers = workers
+        self._executor: ProcessPoolExecutor | None = None
+
+    def executor(self, n: int) -> ProcessPoolExecutor:
+        """The pool's executor (started on first use with ``max(n, workers)`` processes at most
+        ``workers``)."""
+        if self._executor is None:
+            from recon.plumbing.terminal import installed
+
+            self._executor = ProcessPoolExecutor(max_workers=min(max(n, 1), self.workers), mp_context=pool_context(),
+                                                 initializer=_worker_start, initargs=(installed(),))
+        return self._executor
+
+    def discard(self) -> None:
+        """Shut a broken (or interrupted) executor down; the next call starts another."""
+        if self._executor is not None:
+            self._executor.shutdown(wait=True, cancel_futures=True)
+            self._executor = None
+
+    def __enter__(self) -> WorkerPool:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.discard()
+
+
 def run_all(fn: Callable[[Any], Any], tasks: Sequence[Any], *, workers: int | None = None,
             executor: str = "process", scheduler: Any = None, progress: bool = True,
-            label: str = "runs", bar: Any = None) -> list:
+            label: str = "runs", bar: Any = None, pool: WorkerPool | None = None) -> list:
     """``[fn(task) for task in tasks]``, in parallel, in task order (see the module doc).
 
     ``progress`` draws a bar (:func:`recon.plumbing.terminal.progress`: on a terminal only, with elapsed
     time and ETA, cleared when the job ends); ``bar`` is an open bar of the caller's to advance
-    instead, by one per finished task (the fit counts all its generations on one bar).
+    instead, by one per finished task (the fit counts all its generations on one bar); ``pool`` a
+    :class:`WorkerPool` to run the process pool's tasks on (else one is started for this call).
     """
     from recon.plumbing.terminal import progress as progress_bar
 
@@ -78,7 +112,7 @@ def run_all(fn: Callable[[Any], Any], tasks: Sequence[Any], *, workers: int | No
                     results[k] = _safe(fn, task)
                     bar.update(1)
             else:
-                _run_pool(fn, tasks, n, results, bar)
+                _run_pool(fn, tasks, n, results, bar, pool)
         else:
             raise ReconError(f"--executor: unknown executor '{executor}'; use process or dask")
     except KeyboardInterrupt:
@@ -107,7 +141,13 @@ def pool_context() -> Any:
 def _worker_start(warning_lines: bool) -> None:
     """In a worker: leave Ctrl-C to the parent, which stops the job and keeps what finished (a
     worker's own KeyboardInterrupt would only print its traceback); print warnings as the
-    parent does (one line each, when the command line asked for it)."""
+    parent does (one line each, when the command line asked for it). What the worker holds at
+    its start (modules, kernels, the parent's objects after a fork) is frozen out of the cyclic
+    garbage collector (``gc.freeze``): its full collections then walk only what the runs made,
+    not some 150 000 objects of numba, numpy and shapely (a 60-200 ms pause every few runs)."""
+    import gc
+
+    gc.freeze()
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     if warning_lines:
         from recon.plumbing.terminal import install_warning_lines
@@ -115,17 +155,18 @@ def _worker_start(warning_lines: bool) -> None:
         install_warning_lines()
 
 
-def _run_pool(fn: Callable, tasks: list, n: int, results: list, bar: Any) -> None:
+def _run_pool(fn: Callable, tasks: list, n: int, results: list, bar: Any, shared: WorkerPool | None = None) -> None:
     pending = list(range(len(tasks)))
     for attempt in range(2):
         if not pending:
             return
         lost: list[int] = []
-        from recon.plumbing.terminal import installed
-
-        with ProcessPoolExecutor(max_workers=n, mp_context=pool_context(), initializer=_worker_start,
-                                 initargs=(installed(),)) as pool:
-            futures = {pool.submit(_safe, fn, tasks[k]): k for k in pending}
+        own = shared is None
+        pool = WorkerPool(n) if own else shared
+        assert pool is not None
+        try:
+            executor = pool.executor(n)
+            futures = {executor.submit(_safe, fn, tasks[k]): k for k in pending}
             try:
                 remaining = set(futures)
                 while remaining:
@@ -140,7 +181,13 @@ def _run_pool(fn: Callable, tasks: list, n: int, results: list, bar: Any) -> Non
             except KeyboardInterrupt:
                 for f in futures:
                     f.cancel()
+                pool.discard()
                 raise
+            if lost:
+                pool.discard()  # a worker died: the next attempt (or call) starts a fresh pool
+        finally:
+            if own:
+                pool.discard()
         pending = sorted(lost)
     for k in pending:
         results[k] = Failed("its worker process died twice")

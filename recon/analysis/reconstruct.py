@@ -26,7 +26,7 @@ from typing import Any, Sequence
 import numpy as np
 
 from recon.analysis.distributions import wrap_deg
-from recon.analysis.executors import Failed, run_all
+from recon.analysis.executors import Failed, WorkerPool, default_workers, run_all
 from recon.analysis.residuals import residuals, vehicle_impact
 from recon.errors import ReconError, SceneError
 from recon.scene.document import read_document
@@ -235,9 +235,9 @@ class _Map:
     """``map(func, iterable)`` for scipy's optimiser, through recon's executors, in order."""
 
     def __init__(self, workers: int | None, executor: str, scheduler: Any, bar: Any = None,
-                 generations: int = 0) -> None:
+                 generations: int = 0, pool: Any = None) -> None:
         self.workers, self.executor, self.scheduler = workers, executor, scheduler
-        self.bar, self.generations = bar, generations
+        self.bar, self.generations, self.pool = bar, generations, pool
 
     def __call__(self, func, iterable) -> list:  # type: ignore[no-untyped-def]
         items = list(iterable)
@@ -245,7 +245,7 @@ class _Map:
             self.bar.total = len(items) * (self.generations + 1)
             self.bar.refresh()
         results = run_all(func, items, workers=self.workers, executor=self.executor, scheduler=self.scheduler,
-                          progress=False, label="trials", bar=self.bar)
+                          progress=False, label="trials", bar=self.bar, pool=self.pool)
         if any(r is None for r in results):
             raise _Interrupted  # Ctrl-C: stop the search, keep the best found so far
         return [FAILED_OBJECTIVE if isinstance(r, Failed) else r for r in results]
@@ -297,11 +297,12 @@ def fit(problem: Problem, *, seed: int = 0, workers: int | None = None, executor
         x0 = np.array([lo for lo, _ in bounds])
     else:
         search_bar = progress_bar(None, "fit: global search", enabled=progress, unit="run")
+        pool = WorkerPool(workers or default_workers())  # every generation on the same workers
         try:
             search = differential_evolution(
                 objective, bounds=[(lo, hi) if hi > lo else (lo, lo + 1e-12) for lo, hi in bounds], seed=seed,
                 maxiter=maxiter, popsize=popsize, tol=1e-8, polish=False, init="sobol", updating="deferred",
-                workers=_Map(workers, executor, scheduler, search_bar, maxiter), callback=on_generation)
+                workers=_Map(workers, executor, scheduler, search_bar, maxiter, pool), callback=on_generation)
             x0 = search.x
         except (_Interrupted, KeyboardInterrupt):
             interrupted = True
@@ -310,6 +311,7 @@ def fit(problem: Problem, *, seed: int = 0, workers: int | None = None, executor
             best_so_far = min(history, key=lambda h: h["objective"])
             x0 = np.array([best_so_far["values"][n] for n in problem.names])
         finally:
+            pool.discard()
             search_bar.close()
     evaluations = (len(history) + 1) * popsize * len(bounds) if not fixed else 0
     if not fixed and polish_iterations > 0 and not interrupted:
