@@ -69,19 +69,23 @@ def convex_hull(points: np.ndarray) -> np.ndarray:
 
 @jit
 def pack_outline(outline: np.ndarray, slot: int, hulls: np.ndarray, hull_counts: np.ndarray, outlines: np.ndarray,
-                 counts: np.ndarray) -> tuple[int, float]:
+                 counts: np.ndarray) -> tuple[int, float, bool]:
     """Store an outline and its convex hull in row ``slot`` of the packed arrays (wide enough);
-    returns the hull's vertex count and the outline's reach from the origin (at a hull corner)."""
+    returns the hull's vertex count, the outline's reach from the origin (at a hull corner) and
+    whether the hull differs from the one the row held (a cut often leaves the hull as it was)."""
     n = outline.shape[0]
     for r in range(n):
         outlines[slot, r, 0], outlines[slot, r, 1] = outline[r, 0], outline[r, 1]
     counts[slot] = n
     hull = convex_hull(outline)
     m = hull.shape[0]
+    changed = m != hull_counts[slot]
     for r in range(m):
+        if not changed and (hulls[slot, r, 0] != hull[r, 0] or hulls[slot, r, 1] != hull[r, 1]):
+            changed = True
         hulls[slot, r, 0], hulls[slot, r, 1] = hull[r, 0], hull[r, 1]
     hull_counts[slot] = m
-    return m, reach(hull)
+    return m, reach(hull), changed
 
 
 @jit

@@ -155,6 +155,14 @@ def _on_separate(arbiter: pymunk.Arbiter, space: pymunk.Space, data: dict) -> No
         data["error"] = exc
 
 
+def _participant(**fields: Any) -> Participant:
+    """``Participant(**fields)`` without the frozen dataclass's ``object.__setattr__`` per field
+    (the same object: its fields set, no checks run; some 2 us of every impact step)."""
+    made = object.__new__(Participant)
+    made.__dict__.update(fields)
+    return made
+
+
 def step_normal(result: Any) -> tuple[float, float]:
     """The unit normal of an impact step, from the first body into the second: perpendicular to
     its impact plane (``(sin alpha_c, -cos alpha_c)``), or along its impulse when a model gives no
@@ -300,20 +308,16 @@ class World:
         """A pure snapshot of one vehicle or obstacle for the impact model."""
         spec = self.entities[index]
         if self.obstacle[index]:
-            return Participant(id=spec.id, mass=math.inf, yaw_inertia=math.inf, stiffness=spec.stiffness,
-                               position=np.zeros(2), angle=0.0, velocity=np.zeros(2), yaw_rate=0.0,
-                               outline=self.outlines[index])
-        body = self.bodies[index]
-        if self._fresh:  # the state read after pymunk's step, before any impulse of this step
-            angle, x, y, vx, vy, w = self._state[self._row_of_index[index]].tolist()
-            position, velocity = np.array((x, y)), np.array((vx, vy))
-        else:
-            position, velocity = np.array(tuple(body.position)), np.array(tuple(body.velocity))
-            angle, w = body.angle, body.angular_velocity
-        return Participant(
-            id=spec.id, mass=self._masses[index], yaw_inertia=self._moments[index], stiffness=spec.stiffness,
-            position=position, angle=angle, velocity=velocity, yaw_rate=w, outline=self.outlines[index],
-        )
+            return _participant(id=spec.id, mass=math.inf, yaw_inertia=math.inf, stiffness=spec.stiffness,
+                                position=np.zeros(2), angle=0.0, velocity=np.zeros(2), yaw_rate=0.0,
+                                outline=self.outlines[index])
+        if not self._fresh:  # the state read after pymunk's step, before any impulse of this step, or now
+            self._refresh()
+        row = self._state[self._row_of_index[index]]
+        angle, w = row[0].item(), row[5].item()
+        return _participant(id=spec.id, mass=self._masses[index], yaw_inertia=self._moments[index],
+                            stiffness=spec.stiffness, position=row[1:3].copy(), angle=angle, velocity=row[3:5].copy(),
+                            yaw_rate=w, outline=self.outlines[index])
 
     def state(self, index: int) -> tuple[float, float, float, float, float, float]:
         """``(x, y, heading [rad], vx, vy, yaw_rate [rad/s])`` of one vehicle."""
@@ -345,6 +349,8 @@ class World:
         self._hull_counts = np.zeros(len(self.vehicle_indices), dtype=np.int64)
         self._outlines = np.zeros((len(self.vehicle_indices), width, 2))
         self._outline_counts = np.zeros(len(self.vehicle_indices), dtype=np.int64)
+        #: whether pymunk's shape holds this hull (at first it holds pymunk's own hull of the outline)
+        self._hull_set = [False] * len(self.vehicle_indices)
         for k in self.vehicle_indices:
             self._set_hull(k, self.outlines[k], pymunk_too=False)
         self._triangles = np.array(triangles, dtype=float).reshape(-1, 3, 2)
@@ -374,13 +380,14 @@ class World:
                 wider = np.zeros((old.shape[0], len(outline), 2))
                 wider[:, :old.shape[1]] = old
                 setattr(self, name, wider)
-        n, radius = pk.pack_outline(outline, slot, self._hulls, self._hull_counts, self._outlines,
-                                    self._outline_counts)
+        n, radius, changed = pk.pack_outline(outline, slot, self._hulls, self._hull_counts, self._outlines,
+                                             self._outline_counts)
         if radius > self.radii[k]:  # thinning may move a boundary out by a fraction of a millimetre
             self.radii[k] = radius
             self._radii[slot] = radius
-        if pymunk_too and n >= 3:
+        if pymunk_too and n >= 3 and (changed or not self._hull_set[slot]):  # (the same hull again: it is there)
             self.shapes[k].unsafe_set_vertices(self._hulls[slot, :n].tolist(), _IDENTITY)
+            self._hull_set[slot] = True
 
     def _set_outline(self, k: int, outline: np.ndarray) -> None:
         """Entity ``k``'s outline is cut: keep it, and a vehicle's hull with it."""
