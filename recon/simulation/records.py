@@ -6,7 +6,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-__all__ = ["StepRecord", "Pose"]
+__all__ = ["StepRecord", "Pose", "step_record"]
 
 Pose = tuple[float, float, float]  #: (x [m], y [m], heading [rad])
 
@@ -28,3 +28,16 @@ class StepRecord:
     #: (positive: approaching) just before and just after the step's impulse, at the instant it acted
     normal_speed_before: float | None = None
     normal_speed_after: float | None = None
+
+
+def step_record(t: float, dt: float, impulse: tuple[float, float], point: tuple[float, float] | None,
+                normal: tuple[float, float] | None, normal_work: float, crushed: tuple[float, float],
+                poses: tuple[Pose, Pose], instantaneous: bool, normal_speed_before: float | None,
+                normal_speed_after: float | None) -> StepRecord:
+    """``StepRecord(...)`` with every field given, without the frozen dataclass's
+    ``object.__setattr__`` per field (the same object; the engine makes one every impact step)."""
+    made = object.__new__(StepRecord)
+    made.__dict__.update(t=t, dt=dt, impulse=impulse, point=point, normal=normal, normal_work=normal_work,
+                         crushed=crushed, poses=poses, instantaneous=instantaneous,
+                         normal_speed_before=normal_speed_before, normal_speed_after=normal_speed_after)
+    return made

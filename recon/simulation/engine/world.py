@@ -30,7 +30,7 @@ from recon.impact import ImpactModel, Participant
 from recon.scene.model import Obstacle, Road, VehicleSpec
 from recon.simulation.engine import proximity as pk
 from recon.simulation.engine.tires import Clock, TireDrive, TirePhase, compiled_tire
-from recon.simulation.records import StepRecord
+from recon.simulation.records import StepRecord, step_record
 from recon.simulation.road import RoadFriction
 from recon.simulation.thinning import MAX_KEPT_FRAMES, MAX_PATH_POINTS, Thinned
 from recon.simulation.vehicle import kernels as vk
@@ -696,7 +696,6 @@ class World:
         the instant it acts (None for a step without a point): what the impact did there.
         """
         i, j = pair
-        self._fresh = False  # the bodies change from here on
         impulse = np.asarray(result.impulse, dtype=float)
         jx, jy = impulse.tolist()
         work = normal_work = 0.0
@@ -714,11 +713,13 @@ class World:
                 body = self.bodies[k]
                 body.position = body.position - body.velocity * tau
                 body.angle = body.angle - body.angular_velocity * tau
+                self._fresh = False  # (every change of a body makes the batch read stale)
             gx, gy = self._relative_velocity(pair, point)
             if not self.obstacle[j]:
                 self.bodies[j].apply_impulse_at_world_point((jx, jy), point)
             if not self.obstacle[i]:
                 self.bodies[i].apply_impulse_at_world_point((-jx, -jy), point)
+            self._fresh = False
             hx, hy = self._relative_velocity(pair, point)
             work = 0.5 * (jx * (gx + hx) + jy * (gy + hy))
             nx, ny = step_normal(result)
@@ -728,6 +729,7 @@ class World:
                 body = self.bodies[k]
                 body.position = body.position + body.velocity * tau
                 body.angle = body.angle + body.angular_velocity * tau
+            self._fresh = False
         if jx * jx + jy * jy > 0.0:
             for k in pair:
                 if self.at_rest[k] and not self.obstacle[k]:
@@ -739,19 +741,34 @@ class World:
         """One applied impact step for the report (recon.result.impact_report)."""
         poses = tuple((0.0, 0.0, 0.0) if self.obstacle[k] else self._pose(k) for k in pair)
         point = None if result.point is None else (float(result.point[0]), float(result.point[1]))
-        return StepRecord(t=self.t, dt=dt, impulse=(float(impulse[0]), float(impulse[1])), point=point,
-                          normal=step_normal(result), normal_work=normal_work,
-                          crushed=(float(result.crushed_area_a), float(result.crushed_area_b)),
-                          poses=poses, instantaneous=result.rewind > 0.0,  # type: ignore[arg-type]
-                          normal_speed_before=None if speeds is None else float(speeds[0]),
-                          normal_speed_after=None if speeds is None else float(speeds[1]))
+        jx, jy = impulse.tolist()
+        return step_record(t=self.t, dt=dt, impulse=(jx, jy), point=point,
+                           normal=step_normal(result), normal_work=normal_work,
+                           crushed=(float(result.crushed_area_a), float(result.crushed_area_b)),
+                           poses=poses, instantaneous=result.rewind > 0.0,  # type: ignore[arg-type]
+                           normal_speed_before=None if speeds is None else float(speeds[0]),
+                           normal_speed_after=None if speeds is None else float(speeds[1]))
 
     def _relative_velocity(self, pair: tuple[int, int], point: tuple[float, float]) -> tuple[float, float]:
-        """[m/s] velocity of ``pair``'s first body relative to its second at a global point."""
-        i, j = pair
-        vi = (0.0, 0.0) if self.obstacle[i] else tuple(self.bodies[i].velocity_at_world_point(point))
-        vj = (0.0, 0.0) if self.obstacle[j] else tuple(self.bodies[j].velocity_at_world_point(point))
-        return vi[0] - vj[0], vi[1] - vj[1]
+        """[m/s] velocity of ``pair``'s first body relative to its second at a global point.
+
+        From one batch read of the bodies: ``v + w x r`` with ``r`` from the CG to the point,
+        as pymunk's ``velocity_at_world_point`` computes it (``cpBodyGetVelocityAtWorldPoint``:
+        ``v + perp(r) w``, the same operations; tests/test_engine_glue.py checks the bits).
+        """
+        if not self._fresh:
+            self._refresh()
+        px, py = point
+        out = []
+        for k in pair:
+            if self.obstacle[k]:
+                out.append((0.0, 0.0))
+                continue
+            _, x, y, vx, vy, w = self._state[self._row_of_index[k]].tolist()
+            rx, ry = px - x, py - y
+            out.append((vx + (-ry) * w, vy + rx * w))
+        (ax, ay), (bx, by) = out
+        return ax - bx, ay - by
 
     def _apply(self, pair: tuple[int, int], result: Any) -> None:
         """A resting-contact step: its impulse on the bodies and its cut on the outlines.
