@@ -40,6 +40,9 @@ VERBS = {"run": run, "check": check, "models": models, "render": render, "compar
 #: commands that own no worker process, thread or cluster once they return: the ``recon``
 #: command ends their process without Python's teardown of its modules (see console_main)
 _QUICK_EXIT = ("run", "check", "models", "render", "compare", "schema", "avoid", "report")
+#: commands that simulate (the report: its convergence note reruns the scene): on a new machine
+#: they first compile every kernel, once (recon.simulation.compiled.compile_kernels)
+_SIMULATING = ("run", "sweep", "fit", "montecarlo", "validate", "avoid", "report")
 
 
 def _parser() -> argparse.ArgumentParser:
@@ -107,14 +110,10 @@ def _main(argv: Sequence[str] | None) -> int:
             from recon.simulation.compiled import skip_blas_probe
 
             skip_blas_probe()  # this process is the command's own: numba starts without scipy.linalg
-        if args.command in ("run", "sweep", "fit", "montecarlo", "validate") and sys.stderr.isatty():
-            from recon.simulation.compiled import COMPILE_NOTICE, uncached_kernels
+        if args.command in _SIMULATING:
+            from recon.simulation.compiled import compile_kernels
 
-            if uncached_kernels():
-                print(COMPILE_NOTICE, file=sys.stderr)
-                from recon.simulation.compiled import load_kernels
-
-                load_kernels()  # all of them now, so that no later run compiles (or says so) again
+            compile_kernels()  # on a new machine: all of them now, in parallel, saying so; no later run compiles
         return VERBS[args.command].run(args)
     except ReconError as err:
         print(one_line(err) or type(err).__name__, file=sys.stderr)
