@@ -21,7 +21,7 @@ Figures (the scene files are this tree's, the same for both):
 * the paper scene as it is (2 s), warm, and its multiple of real time.
 
     python tools/bench_case.py [--base 5d7c70f] [--repeat 5] [--rounds 2] [--samples 1000]
-                               [--skip fit,montecarlo]
+                               [--base-samples 100] [--skip fit,montecarlo]
 """
 
 from __future__ import annotations
@@ -202,6 +202,9 @@ def main() -> None:
     ap.add_argument("--repeat", type=int, default=5, help="repeats inside one round (best kept)")
     ap.add_argument("--rounds", type=int, default=2, help="rounds, the trees by turns (best kept)")
     ap.add_argument("--samples", type=int, default=1000, help="Monte Carlo samples")
+    ap.add_argument("--base-samples", type=int, default=None,
+                    help="Monte Carlo samples in the base (default --samples); fewer: its time is scaled to "
+                         "--samples in proportion and the table says so (the goal is this tree's time)")
     ap.add_argument("--skip", default="", help="figures to leave out, comma separated (e.g. fit,montecarlo)")
     add_argument(ap)
     ap.set_defaults(base=BASE)
@@ -222,7 +225,11 @@ def main() -> None:
                 if "fit" not in skip:
                     keep_best(got[tree.label], {"fit": timed_fit(tree, str(Path(tmp) / f"fit-{r}"))})
                 if "montecarlo" not in skip and r == 0:  # minutes at the base: once
-                    keep_best(got[tree.label], tree.json(MONTECARLO, problem, str(args.samples)))
+                    n = args.samples if tree is new or args.base_samples is None else args.base_samples
+                    mc = tree.json(MONTECARLO, problem, str(n))
+                    mc["montecarlo:samples"] = n
+                    mc["montecarlo"][0] *= args.samples / n
+                    keep_best(got[tree.label], mc)
         table(got, new, base, args)
     print(load_average())
 
@@ -262,7 +269,9 @@ def table(got: dict, new, base, args) -> None:  # type: ignore[no-untyped-def]
         print(f"pre-impact start states, this tree against the base: {worst:.3g} m apart at most")
     for tree_label, r in got.items():
         if "montecarlo:failed" in r:
-            print(f"{tree_label}: {args.samples} samples, {r['montecarlo:failed']} failed, "
+            n = r["montecarlo:samples"]
+            scaled = f" (its time scaled to {args.samples} samples)" if n != args.samples else ""
+            print(f"{tree_label}: {n} Monte Carlo samples{scaled}, {r['montecarlo:failed']} failed, "
                   f"{r['montecarlo:consistent']} consistent with the evidence")
 
 
