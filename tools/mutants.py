@@ -74,6 +74,8 @@ LAW_TESTS = (
     "tests/test_combined_rest.py",
     "tests/test_law_engaged.py",
     "tests/test_engaged_scene.py",
+    "tests/test_engine_glue.py",
+    "tests/test_pre_impact_compiled.py",
 )
 
 #: what the copy of the tree leaves out
@@ -379,6 +381,12 @@ MUTANTS: tuple[Mutant, ...] = (
        ("    last = before_separation[-1] if before_separation else located[-1]\n", "    last = located[-1]\n")),
     _m("M111", REPORT, "the separation speed read from the velocities before the impulse, not after it",
        ("    separation = max(0.0, -float(last.normal_speed_after))", "    separation = max(0.0, -float(last.normal_speed_before))")),
+    # --- the whole case fast (issue 25): the engine's batch-read glue, the pre-impact lone run ------
+    _m("M120", WORLD, "the velocity at the impact point with the yaw term turned the wrong way (v - w x r): the approach speeds and the impulse's work",
+       ("            out.append((vx + (-ry) * w, vy + rx * w))\n", "            out.append((vx + ry * w, vy - rx * w))\n")),
+    _m("M121", PHASE, "the pre-impact lone run moves the CG with the new velocity (semi-implicit), not pymunk's old one",
+       ("        qx = x + (vx + 0.0) * dt\n        qy = y + (vy + 0.0) * dt\n",
+        "        qx = x + (vx + fx / mass * dt) * dt\n        qy = y + (vy + fy / mass * dt) * dt\n")),
     # --- engaged vehicles: the weld (recon/simulation/weld.py, engine/welds.py; issue 22) ----------
     _m("M180", WELD, "the welded pair's common velocity the plain mean of the two, not their momentum over their mass",
        ("    velocity = (m[:, None] * v).sum(axis=0) / m.sum()\n", "    velocity = v.mean(axis=0)\n")),
