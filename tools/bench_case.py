@@ -20,6 +20,9 @@ Figures (the scene files are this tree's, the same for both):
   trial of that problem with ``simulate`` replaced by one that hands back a finished result;
 * the paper scene as it is (2 s), warm, and its multiple of real time.
 
+``--clock cpu`` times the in-process figures in the measuring thread's CPU time: on a machine
+that other work loads, wall times swing by tens of per cent between turns, CPU times less.
+
     python tools/bench_case.py [--base 5d7c70f] [--repeat 5] [--rounds 2] [--samples 1000]
                                [--base-samples 100] [--skip fit,montecarlo]
 """
@@ -61,6 +64,7 @@ import json, math, os, sys, time
 from pathlib import Path
 import recon
 case_path, paper_path, repeat, which = sys.argv[1], sys.argv[2], int(sys.argv[3]), sys.argv[4].split(",")
+clock = time.thread_time if os.environ.get("BENCH_CLOCK") == "cpu" else time.perf_counter
 try:  # the layout of issue 26
     from recon.simulation.loop import tire_models_of
     from recon.simulation.pre_impact import plan_pre_impact
@@ -77,7 +81,7 @@ def best(fn, n):
     fn()  # warm
     b = math.inf
     for _ in range(n):
-        t0 = time.perf_counter(); fn(); b = min(b, time.perf_counter() - t0)
+        t0 = clock(); fn(); b = min(b, clock() - t0)
     return b
 
 case = recon.load_scene(case_path)
@@ -99,7 +103,7 @@ if "impact_step" in which:
     b = math.inf
     for _ in range(2 * repeat + 1):
         world = run.build()
-        t0 = time.perf_counter(); run(world); b = min(b, time.perf_counter() - t0)
+        t0 = clock(); run(world); b = min(b, clock() - t0)
     out["impact_step"] = [b / steps * 1e6, load()]
 if "paper" in which:
     paper = recon.load_scene(paper_path)
@@ -130,7 +134,7 @@ if "trial_overhead" in which:
     try:
         b = math.inf
         for d in draws:
-            t0 = time.perf_counter(); trial = R.evaluate(problem, d); b = min(b, time.perf_counter() - t0)
+            t0 = clock(); trial = R.evaluate(problem, d); b = min(b, clock() - t0)
             assert not trial.error, trial.error
     finally:
         for m in patched:
@@ -205,11 +209,16 @@ def main() -> None:
     ap.add_argument("--base-samples", type=int, default=None,
                     help="Monte Carlo samples in the base (default --samples); fewer: its time is scaled to "
                          "--samples in proportion and the table says so (the goal is this tree's time)")
+    ap.add_argument("--clock", choices=("wall", "cpu"), default="wall",
+                    help="the in-process figures in wall time or in this thread's CPU time (time.thread_time: "
+                         "on a loaded machine the other processes' share counts less); fit and Monte Carlo "
+                         "are wall time (several processes)")
     ap.add_argument("--skip", default="", help="figures to leave out, comma separated (e.g. fit,montecarlo)")
     add_argument(ap)
     ap.set_defaults(base=BASE)
     args = ap.parse_args()
     skip = {s for s in args.skip.split(",") if s}
+    os.environ["BENCH_CLOCK"] = args.clock  # the trees' measuring processes inherit it
     inprocess = [k for k in ("simulate_case", "pre_impact", "impact_step", "paper", "trial_overhead") if k not in skip]
     print(load_average())
     with open_trees(args.base) as (new, base), tempfile.TemporaryDirectory() as tmp:
