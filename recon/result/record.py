@@ -14,10 +14,14 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-__all__ = ["Result", "VehicleResult", "ImpactResult", "SCHEMA", "TRAJECTORY_COLUMNS", "load_result", "plain_json", "trajectories_csv"]
+__all__ = ["Result", "VehicleResult", "ImpactResult", "SCHEMA", "TRAJECTORY_COLUMNS", "HITCH_COLUMNS", "load_result",
+           "plain_json", "trajectories_csv"]
 
 SCHEMA = "recon.result/1"
 TRAJECTORY_COLUMNS = ("t", "x", "y", "heading_deg", "vx", "vy", "yaw_rate_deg_s")
+#: a coupling's samples: the articulation (towing heading minus towed, deg) and the force of the
+#: towing vehicle on the towed one at the pin, in the towing vehicle's axes (x forward) [N]
+HITCH_COLUMNS = ("t", "articulation_deg", "force_x", "force_y")
 
 
 @dataclass
@@ -33,6 +37,8 @@ class VehicleResult:
     outline_history: list = field(default_factory=list)  #: [[t, outline (body axes)], ...] from the start
     pre_impact: dict | None = None  #: the solved pre-impact phase (recon.simulation.pre_impact.pre_impact_record)
     inputs: dict | None = None  #: the scene's values and their sources (recon.scene.provenance.vehicle_inputs)
+    #: [{x, track, steered, dual}] body axes, front to back: a vehicle with axles = [...] or in a combination
+    axles: list | None = None
 
     def to_dict(self) -> dict:
         """JSON-ready dict."""
@@ -45,6 +51,8 @@ class VehicleResult:
             out["pre_impact"] = self.pre_impact
         if self.inputs is not None:
             out["inputs"] = self.inputs
+        if self.axles is not None:
+            out["axles"] = self.axles
         return out
 
 
@@ -103,6 +111,9 @@ class Result:
     warnings: list = field(default_factory=list)
     obstacles: dict = field(default_factory=dict)  #: {ID: {kind, stiffness, outline, outline_final}} global frame
     road: dict = field(default_factory=dict)  #: {mu, gravity, zones: [{polygon, mu, name}]}
+    #: per coupling of a combination (recon.simulation.engine.hitches): {towing, towed, at, kingpin,
+    #: articulation_limit_deg, release_force, columns, samples, peaks, broke, t_break}
+    hitches: list = field(default_factory=list)
     #: per [[engaged]] pair, its weld: {vehicles, release_force, formed, t_formed, broken, t_broken, ...}
     engaged: list = field(default_factory=list)
 
@@ -118,6 +129,7 @@ class Result:
             "obstacles": self.obstacles,
             "road": self.road,
             "impacts": [i.to_dict() for i in self.impacts],
+            "hitches": list(self.hitches),
             "engaged": list(self.engaged),
             "warnings": list(self.warnings),
         }

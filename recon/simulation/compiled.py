@@ -156,10 +156,10 @@ def _proximity_unit() -> None:
     for slot, ring in enumerate((a, b)):
         pk.pack_outline(np.ascontiguousarray(ring), slot, hulls, hull_counts, outlines, counts)
     pk.near_contact(state, rows, np.ones(2), hulls, hull_counts, outlines, counts, np.zeros((0, 3, 2)),
-                    np.zeros((0, 3)), 0.005, 0.01, np.full(2, -1, dtype=np.int64))
+                    np.zeros((0, 3)), 0.005, 0.01, np.zeros(2, dtype=np.int64), np.full(2, -1, dtype=np.int64))
     pk.after_step(state, rows, np.zeros(2, dtype=np.bool_), 0.02, 0.01, np.zeros(2, dtype=np.int64), np.ones(2), hulls,
                   hull_counts, outlines, counts, np.zeros((0, 3, 2)), np.zeros((0, 3)), 0.005, 0.01, True,
-                  np.full(2, -1, dtype=np.int64))
+                  np.zeros(2, dtype=np.int64), np.full(2, -1, dtype=np.int64))
     pk.outlines_apart(np.ascontiguousarray(a), (0.0, 0.0, 0.0), np.ascontiguousarray(b), (5.0, 0.0, 0.0), 1e-6)
 
 

@@ -20,6 +20,8 @@ from recon.presentation.pictures.draw import (
     PRE_IMPACT_MARKERS,
     PRE_IMPACT_NAMES,
     at_rest,
+    draw_axles,
+    draw_couplings,
     draw_evidence,
     draw_impact_arrows,
     draw_impact_frame,
@@ -164,6 +166,11 @@ def trajectories_figure(result: dict, *, every: float = 0.5, size: tuple = (8.0,
         import textwrap
 
         title += "\n" + textwrap.fill(f"evidence not drawn: {problem}", 110)
+    if result.get("hitches"):
+        broke = any(h.get("broke") for h in result["hitches"])
+        title += ("\ndots: the couplings (the pin) at each outline, filled while they hold" +
+                  (", open once broken" if broke else "") +
+                  "; across a vehicle at its start and end: its axles and wheels (thick: dual tires)")
     handles, labels = ax.get_legend_handles_labels()
     for handle, label in drawn_evidence["legend"] + welds:
         handles.append(handle)
@@ -330,6 +337,9 @@ def compare_figure(first: dict, second: dict, *, every: float = 0.5, labels: tup
             for t in snapshot_times(result, every):
                 if t <= result["vehicles"][vid]["final"]["t"] + 1e-9:
                     draw_outline(ax, outline_at(result, vid, t), color=color, lw=0.7, ls=ls)
+            f = result["vehicles"][vid]["final"]
+            draw_axles(ax, result["vehicles"][vid], [f["t"], f["x"], f["y"], f["heading_deg"]], color=color)
+        draw_couplings(ax, result, snapshot_times(result, every))  # a combination's pins, as in the plan
     frame_axes(ax, np.vstack((plan_extent(first), plan_extent(second))))
     fig.canvas.draw()
     draw_scale_bar(ax)

@@ -232,13 +232,14 @@ def _placed(hull: np.ndarray, n: int, angle: float, x: float, y: float, out: np.
 @jit
 def near_contact(state: np.ndarray, rows: np.ndarray, radii: np.ndarray, hulls: np.ndarray, hull_counts: np.ndarray,
                  outlines: np.ndarray, counts: np.ndarray, triangles: np.ndarray, tri_circles: np.ndarray,
-                 horizon: float, margin: float, partner: np.ndarray) -> bool:
+                 horizon: float, margin: float, groups: np.ndarray, partner: np.ndarray) -> bool:
     """Whether any two vehicles, or a moving vehicle and an obstacle, could touch within
     ``horizon`` [s] (or already do), by the bound of the module docstring: the bounding circles,
     then the hulls, then the outlines themselves (``outlines[k, :counts[k]]``, body axes), each
-    test only for the pairs the one before could not rule out. ``partner[i]`` is the vehicle
-    welded to vehicle i (-1: none; an engaged pair, recon.simulation.engine.welds): that pair
-    touches for good and is skipped."""
+    test only for the pairs the one before could not rule out. Two vehicles of one combination
+    (``groups[k]``, the same nonzero number: a tractor and its semitrailer) never touch.
+    ``partner[i]`` is the vehicle welded to vehicle i (-1: none; an engaged pair,
+    recon.simulation.engine.welds): that pair touches for good and is skipped."""
     n = rows.shape[0]
     m = max(hulls.shape[1], outlines.shape[1])
     hull_a = np.empty((m, 2))
@@ -254,7 +255,7 @@ def near_contact(state: np.ndarray, rows: np.ndarray, radii: np.ndarray, hulls: 
         hull_placed = False
         ring_placed = False
         for j in range(i + 1, n):
-            if partner[i] == j:
+            if partner[i] == j or (groups[i] != 0 and groups[i] == groups[j]):
                 continue
             rj = rows[j]
             dvx, dvy = vxi - state[rj, 3], vyi - state[rj, 4]
@@ -300,7 +301,8 @@ def near_contact(state: np.ndarray, rows: np.ndarray, radii: np.ndarray, hulls: 
 def after_step(state: np.ndarray, rows: np.ndarray, at_rest: np.ndarray, rest_speed: float, rest_yaw_rate: float,
                candidates: np.ndarray, radii: np.ndarray, hulls: np.ndarray, hull_counts: np.ndarray,
                outlines: np.ndarray, counts: np.ndarray, triangles: np.ndarray, tri_circles: np.ndarray,
-               horizon: float, margin: float, need_near: bool, partner: np.ndarray) -> tuple[bool, int, bool]:
+               horizon: float, margin: float, need_near: bool, groups: np.ndarray, partner: np.ndarray,
+               ) -> tuple[bool, int, bool]:
     """The engine's checks after a step, in one call: ``(finite, n, near)`` -- whether every
     number of the state is finite (:func:`~recon.simulation.vehicle.kernels.all_finite`; if not,
     nothing else is done), the vehicles that may be put to rest
@@ -313,7 +315,7 @@ def after_step(state: np.ndarray, rows: np.ndarray, at_rest: np.ndarray, rest_sp
     near = False
     if need_near:
         near = near_contact(state, rows, radii, hulls, hull_counts, outlines, counts, triangles, tri_circles, horizon,
-                            margin, partner)
+                            margin, groups, partner)
     return True, n, near
 
 

@@ -68,7 +68,7 @@ class LoneVehicle:
 
             self._kernel = vk.lone_run
             self._vehicle = np.zeros(vk.V_COLUMNS)
-            self._wheels = np.zeros((4, vk.W_COLUMNS))
+            self._wheels = np.zeros((len(wheels.positions), vk.W_COLUMNS))
             pack_wheels(wheels, self._vehicle, self._wheels)
             self._vehicle[vk.V_MODE] = vk.MODE_ON
             self._vehicle[vk.V_INPUT_START] = 0

@@ -27,8 +27,10 @@ import shapely
 from recon.errors import SimulationError
 from recon.geometry.outline import as_outline
 from recon.impact import ImpactModel, Participant
-from recon.scene.model import Obstacle, Road, VehicleSpec
+from recon.scene.model import Obstacle, Road, VehicleSpec, combinations
+from recon.scene.statics import combination_loads
 from recon.simulation.engine import proximity as pk
+from recon.simulation.engine.hitches import Couplings
 from recon.simulation.engine.tires import Clock, TireDrive, TirePhase, compiled_tire
 from recon.simulation.engine.welds import Welds
 from recon.simulation.records import StepRecord, step_record
@@ -248,6 +250,11 @@ class World:
         self.radii: list[float] = []
         self.shapes: dict[int, pymunk.Poly] = {}  #: each vehicle's hull in pymunk (the broad phase)
         triangles = []  #: the obstacles' triangles, global frame, counter-clockwise (near_contact)
+        #: the static loads of the vehicles of many axles and of combinations (recon.scene.statics)
+        axle_loads = combination_loads([e for e in entities if not isinstance(e, Obstacle)], self.road.gravity)
+        #: every vehicle of a combination -> the id of the vehicle that leads it
+        self.combination = combinations([e for e in entities if not isinstance(e, Obstacle)])
+        group_of = {root: g + 1 for g, root in enumerate(sorted(set(self.combination.values())))}
         for index, spec in enumerate(entities):
             drive = None
             outline = as_outline(spec.outline)
@@ -268,10 +275,13 @@ class World:
                 shape = pymunk.Poly(body, [tuple(p) for p in outline])
                 shape.collision_type = VEHICLE
                 shape.recon_index = index
+                if spec.id in self.combination:  # the bodies of one combination never collide
+                    shape.filter = pymunk.ShapeFilter(group=group_of[self.combination[spec.id]])
                 self.shapes[index] = shape
                 if spec.chassis is not None:
                     tire = (tire_models or {}).get(spec.id)
-                    wheels = WheelSet.build(spec.chassis, spec.mass, spec.yaw_inertia, self.road.gravity, tire)
+                    wheels = WheelSet.build(spec.chassis, spec.mass, spec.yaw_inertia, self.road.gravity, tire,
+                                            axle_loads.get(spec.id))
                     phase = self.tire_phase if compiled_tire(tire) is not None else None
                     drive = TireDrive(wheels, self.clock, friction, phase)
                     drive.attach(body)
@@ -284,6 +294,16 @@ class World:
         #: each body's mass and yaw inertia as pymunk keeps them (they never change)
         self._masses = [math.inf if self.obstacle[k] else b.mass for k, b in enumerate(self.bodies)]
         self._moments = [math.inf if self.obstacle[k] else b.moment for k, b in enumerate(self.bodies)]
+        #: the couplings of the combinations: pymunk joints, their answer to impacts, their forces
+        self.couplings = Couplings(self.space, self.bodies, entities)
+        #: per vehicle slot, its combination's group (0: alone): near_contact skips a group's own pairs
+        self._groups = np.array([group_of.get(self.combination.get(entities[k].id), 0) for k in self.vehicle_indices],
+                                dtype=np.int64)
+        #: every body index of each body's combination (itself alone if in none)
+        self._group_members = {k: [j for j in self.vehicle_indices
+                                   if self.combination.get(entities[j].id, -1) == self.combination.get(spec.id)]
+                               if spec.id in self.combination else [k]
+                               for k, spec in enumerate(entities)}
         self._bind_state(triangles)
         self.tire_phase.bind(self._row_of)
         self._seam_drives = [d for d in self.drives if d is not None and d.phase is None]
@@ -314,6 +334,7 @@ class World:
         #: besides its output grid (a touch that rejoins its impact is no new event)
         self.events = 0
         self.t = float(t0)
+        self._step = 0.0  #: [s] the step being taken
         #: the engaged pairs' welds; a welded pair is neither active, separated, resting nor latched
         self.welds = Welds(self, tuple(engaged))
 
@@ -441,9 +462,14 @@ class World:
         """Advance by ``dt`` [s]: the tire phase sets the wheel forces, pymunk moves the bodies,
         then every contact goes through the impact model."""
         self.acted.clear()
+        self._step = dt
         self.clock.t = self.t
         self.tire_phase.apply(dt, self._state if self._fresh else None)
         self._fresh = False
+        couplings = self.couplings.couplings
+        if couplings:
+            self.couplings.hold({k for pair in self.active for k in pair})  # an impact holds its combination
+            self.couplings.before_step()
         self.space.step(dt)
         if self._touch["error"] is not None:
             raise SimulationError(f"collision callback failed: {self._touch['error']}")
@@ -452,6 +478,8 @@ class World:
                 raise SimulationError(f"tire force callback failed: {drive.error}")
         self.t += dt
         touching = self._touch["touching"]
+        if couplings:
+            self.couplings.after_step(dt, self._seam_force)
         if self.welds:
             self.welds.hold(dt)  # welded pairs: their poses and common motion (the tire forces shared)
         if touching or self.active or self.resting:
@@ -462,9 +490,20 @@ class World:
             if self.welds and self.acted & self.welds.members():
                 self.welds.hold(dt, only=self.acted)  # other contacts' impulses on a welded body: shared
                 self._fresh = False
+        if couplings:
+            held = self.acted | self.couplings.manual()
+            if held:  # the couplings answer the impacts of this step at once (and hold those out of pymunk)
+                self._fresh = False
+                self.couplings.answer_impacts(held, dt)
+            self.couplings.finish_step(self.t, dt)
         if self.separated or self.latched:
             self.settle()
         self._refresh()
+
+    def _seam_force(self, k: int) -> tuple[float, float]:
+        """[N] the force a Python-seam drive applied to body k in the last step."""
+        drive = self.drives[k]
+        return drive.applied if drive is not None and drive.phase is None else (0.0, 0.0)
 
     def finite(self) -> bool:
         """Whether every body's state is a finite number."""
@@ -529,7 +568,8 @@ class World:
         finite, n, near = pk.after_step(self._state, self._rows, self._resting, rest_speed, rest_yaw_rate,
                                         self._candidates, self._radii, self._hulls, self._hull_counts, self._outlines,
                                         self._outline_counts, self._triangles, self._tri_circles,
-                                        horizon if need else 0.0, NEAR_MARGIN, need, self._partner)
+                                        horizon if need else 0.0, NEAR_MARGIN, need, self._groups,
+                                        self._partner)
         if not finite:
             return None
         if n and self._latch(n) and need:
@@ -540,20 +580,27 @@ class World:
         """Put to rest those of the first ``n`` rest candidates that may be (see :meth:`update_rest`);
         whether any was."""
         latched = False
-        slots = [slot for slot in self._candidates[:n].tolist() if not self.in_contact(self.vehicle_indices[slot])]
-        for slot in slots:
-            k = self.vehicle_indices[slot]
-            partner = int(self._partner[slot])
-            if partner >= 0 and partner not in slots and not self._resting[partner]:
-                continue  # a welded pair comes to rest together (zeroing one alone would stop half the body)
-            row = self._state[self._rows[slot]]
-            if self.drives[k] is None and (row[3] != 0.0 or row[4] != 0.0 or row[5] != 0.0):
+        candidates = {self.vehicle_indices[slot] for slot in self._candidates[:n].tolist()}
+        for k in sorted(candidates):
+            if self.at_rest[k]:
+                continue  # latched with its combination already
+            group = self._group_members[k]
+            # a combination comes to rest as one: every body slow (or at rest), none in contact
+            if any(not (j in candidates or self.at_rest[j]) or self.in_contact(j) for j in group):
                 continue
-            body = self.bodies[k]
-            body.velocity = (0.0, 0.0)
-            body.angular_velocity = 0.0
-            row[3:6] = 0.0  # the state read stays the bodies' state
-            self._set_rest(k, True)
+            partner = int(self._partner[self._slot_of[k]])
+            if partner >= 0 and not self._resting[partner] and (
+                    self.vehicle_indices[partner] not in candidates or self.in_contact(self.vehicle_indices[partner])):
+                continue  # a welded pair comes to rest together (zeroing one alone would stop half the body)
+            if all(self.drives[j] is None for j in group) and any(
+                    self._state[self._row_of_index[j], 3:6].any() for j in group):
+                continue
+            for j in group:
+                body = self.bodies[j]
+                body.velocity = (0.0, 0.0)
+                body.angular_velocity = 0.0
+                self._state[self._row_of_index[j], 3:6] = 0.0  # the state read stays the bodies' state
+                self._set_rest(j, True)
             latched = True
         return latched
 
@@ -577,7 +624,7 @@ class World:
             self._refresh()
         return pk.near_contact(self._state, self._rows, self._radii, self._hulls, self._hull_counts, self._outlines,
                                self._outline_counts, self._triangles, self._tri_circles, horizon, NEAR_MARGIN,
-                               self._partner)
+                               self._groups, self._partner)
 
     def set_partners(self, partners: dict[int, int]) -> None:
         """The welded pairs now, ``{index: partner index}`` (near_contact and rest skip them as pairs)."""
@@ -781,6 +828,9 @@ class World:
             point = tuple(np.asarray(result.point, dtype=float).tolist())
             tau = result.rewind
             moving = [k for k in pair if not self.obstacle[k]]
+            coupled = tau > 0.0 and any(len(self._group_members[k]) > 1 for k in moving)
+            if coupled:  # the whole of a combination goes back: its coupling answers at that instant
+                moving = sorted({j for k in moving for j in self._group_members[k]})
             for k in moving if tau > 0.0 else ():  # back to the instant the impulse acts
                 body = self.bodies[k]
                 body.position = body.position - body.velocity * tau
@@ -793,6 +843,9 @@ class World:
                 self.bodies[i].apply_impulse_at_world_point((-jx, -jy), point)
             self._fresh = False
             hx, hy = self._relative_velocity(pair, point)
+            if coupled:  # an instantaneous impulse on a combination
+                self.couplings.answer_impacts(set(pair), self._step)
+                self._fresh = False
             work = 0.5 * (jx * (gx + hx) + jy * (gy + hy))
             nx, ny = step_normal(result)
             normal_work = 0.5 * (jx * nx + jy * ny) * ((gx + hx) * nx + (gy + hy) * ny)
@@ -804,8 +857,9 @@ class World:
             self._fresh = False
         if jx * jx + jy * jy > 0.0:
             for k in pair:
-                if self.at_rest[k] and not self.obstacle[k]:
-                    self._set_rest(k, False)
+                for j in self._group_members[k] if not self.obstacle[k] else ():
+                    if self.at_rest[j]:  # a combination wakes as one
+                        self._set_rest(j, False)
         return impulse, work, normal_work, speeds
 
     def _step_record(self, pair: tuple[int, int], result: Any, dt: float, impulse: np.ndarray,
