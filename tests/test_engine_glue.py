@@ -48,3 +48,20 @@ def test_relative_velocity_from_the_batch_read_is_pymunks_bit_for_bit(name, monk
     assert not bad, f"{len(bad)} of {len(seen)} calls differ from pymunk's, first {bad[0]}"
     if name == "intersection_case.toml":
         assert any(obst for _, _, obst in seen), "the post's impacts were not checked"
+
+
+def test_step_record_sets_every_field_of_a_step_record():
+    """``records.step_record`` (the engine's fast constructor) takes every field of ``StepRecord``
+    and gives the object the dataclass gives: a field added to one and not the other fails here."""
+    import dataclasses
+    import inspect
+
+    from recon.simulation.records import StepRecord, step_record
+
+    names = [f.name for f in dataclasses.fields(StepRecord)]
+    assert list(inspect.signature(step_record).parameters) == names
+    values = {name: (k + 0.5, -k - 0.25) if name not in ("instantaneous", "weld") else bool(k % 2)
+              for k, name in enumerate(names)}
+    made = step_record(**values)
+    assert made == StepRecord(**values)
+    assert all(getattr(made, n) == values[n] for n in names)

@@ -21,7 +21,8 @@ from recon.errors import SceneError, SimulationError
 from recon.scene import scene_from_dict
 from recon.scene.toml_writer import dumps
 from recon.testing.fuzz import ABSURD, IMPACT_DTS, KINDS, generate_scene, scene_for_seed, RandomDraw
-from recon.testing.laws import LAWS, OUTLINE_VERTICES, ROW_BYTES, VERTEX_BYTES, check_result, run_document, size_bound
+from recon.testing.laws import (LAWS, OUTLINE_VERTICES, PRECRASH_ROW_BYTES, ROW_BYTES, VERTEX_BYTES, check_result,
+                                run_document, size_bound)
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -269,12 +270,12 @@ def test_a_result_above_its_size_bound_is_caught(clean):
     assert size < bound
     assert _laws(scene, data, bound) == set()
     assert _laws(scene, data, bound + 1) == {"oversize"}
-    longer = copy.deepcopy(data)  # ten times the simulated time: a row and an outline more per vehicle per sample
+    longer = copy.deepcopy(data)  # ten times the simulated time: per vehicle per sample a row, an outline and a pre-crash row
     t = data["vehicles"]["a"]["final"]["t"]
     for v in longer["vehicles"].values():
         v["final"]["t"] = 10.0 * t
     extra_samples = 9.0 * t / data["settings"]["output_interval"]
-    per_sample = ROW_BYTES + OUTLINE_VERTICES * VERTEX_BYTES
+    per_sample = ROW_BYTES + OUTLINE_VERTICES * VERTEX_BYTES + PRECRASH_ROW_BYTES
     assert size_bound(longer) - bound == pytest.approx(2 * per_sample * extra_samples, abs=2)
     many = copy.deepcopy(data)  # more impact steps or cuts change nothing
     many["impacts"][0]["steps"] *= 100

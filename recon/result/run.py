@@ -14,6 +14,7 @@ import numba
 import numpy as np
 import shapely
 
+from recon.result.edr import recorder_record
 from recon.result.impact_report import Body, impact_report
 from recon.result.record import HITCH_COLUMNS, ImpactResult, Result, VehicleResult
 from recon.result.residual_crush import rebounds
@@ -97,6 +98,7 @@ def result_of(run: Run) -> Result:
             pre_impact=pre_impact_record(plan.vehicles[spec.id]) if plan and spec.id in plan.vehicles else None,
             inputs=vehicle_inputs(scene.vehicle(spec.id),
                                   placed=scene.placement is not None and scene.placement.striking == spec.id),
+            recorder=recorder_record(spec, world.start_wheels.get(k), rows[k], world.finished),
             axles=_axles(spec, world),
         )
     impacts = [_impact_result(i, world, scene.road.gravity, regained.get(id(i), {}))

@@ -43,11 +43,14 @@ import math
 from collections.abc import Callable
 from dataclasses import dataclass, replace
 
+import numpy as np
+
 from recon.scene.model import WHEELS, AfterImpact, Chassis
 from recon.scene.statics import AxleLoads, pitch_shares, support_loads
 from recon.tires import TireModel
 
-__all__ = ["WheelSet", "body_drag", "brake_holds", "static_wheel_loads", "wheel_loads", "wheel_forces"]
+__all__ = ["WheelSet", "body_drag", "brake_holds", "static_wheel_loads", "wheel_loads", "wheel_forces", "wheel_speeds",
+           "wheel_frame_velocity", "braking_in_force", "driver_inputs"]
 
 
 def static_wheel_loads(chassis: Chassis, mass: float, gravity: float) -> tuple[float, float, float, float]:
@@ -245,6 +248,17 @@ def brake_holds(brake: float, rolling_speed: float, speed: float) -> bool:
     return brake >= 1.0 or (brake > 0.0 and abs(rolling_speed) <= brake * speed)
 
 
+def wheel_frame_velocity(vbx, vby, yaw_rate, px, py, cd, sd):  # type: ignore[no-untyped-def]
+    """[m/s] ``(along, across)`` the wheel of the contact patch at ``(px, py)`` (body axes): the
+    CG velocity ``(vbx, vby)`` (body axes) plus ``yaw_rate`` times the lever arm, turned into the
+    wheel's frame (steered by the angle of cosine ``cd`` and sine ``sd``, counter-clockwise).
+    Floats or numpy arrays: the one place both the road's forces (:func:`wheel_forces`) and the
+    wheel-speed sensors (:func:`wheel_speeds`) take it from."""
+    ux, uy = vbx - yaw_rate * py, vby + yaw_rate * px  # contact-patch velocity, body axes
+    wx, wy = cd * ux + sd * uy, -sd * ux + cd * uy  # wheel frame
+    return wx, wy
+
+
 def wheel_forces(
     wheels: WheelSet, angle: float, velocity: tuple[float, float], yaw_rate: float,
     position: tuple[float, float], t: float, dt: float, mu_at: Callable[[float, float], float],
@@ -272,12 +286,11 @@ def wheel_forces(
     loads = wheel_loads(wheels, accel[0], accel[1])
     out = []
     for i, (px, py) in enumerate(wheels.positions):
-        ux, uy = vbx - yaw_rate * py, vby + yaw_rate * px  # contact-patch velocity, body axes
         if wheels.steered[i]:
             cd, sd = cos_d, sin_d
         else:
             cd, sd = 1.0, 0.0
-        wx, wy = cd * ux + sd * uy, -sd * ux + cd * uy  # wheel frame
+        wx, wy = wheel_frame_velocity(vbx, vby, yaw_rate, px, py, cd, sd)
         speed = math.hypot(wx, wy)
         if speed <= 1e-9:
             out.append((0.0, 0.0))
@@ -315,6 +328,54 @@ def wheel_forces(
         fy = _clamp(fy, wy, wheels.mass_lat[i], dt)
         out.append((cd * fx - sd * fy, sd * fx + cd * fy))
     return out
+
+
+def driver_inputs(wheels: WheelSet, t) -> tuple:  # type: ignore[no-untyped-def]
+    """``(steer [rad], brake fraction)`` at the times ``t`` (an array): :meth:`WheelSet.driver`,
+    linear between the input rows and held past their ends, for many times at once."""
+    t = np.asarray(t, dtype=float)
+    if not wheels.input_t:
+        return np.full(t.shape, wheels.steer), np.zeros(t.shape)
+    steer = np.interp(t, wheels.input_t, wheels.input_steer) if wheels.input_steers else np.full(t.shape, wheels.steer)
+    return steer, np.interp(t, wheels.input_t, wheels.input_brake)
+
+
+def wheel_speeds(wheels: WheelSet, angle, vx, vy, yaw_rate, t) -> np.ndarray:  # type: ignore[no-untyped-def]
+    """[m/s] what each wheel's speed sensor reads: an array ``(len(t), 4)``, WHEELS order, of the
+    samples ``angle`` [rad], CG velocity ``vx, vy`` (global) [m/s], ``yaw_rate`` [rad/s] at times ``t``.
+
+    A rolling wheel turns at its contact patch's velocity along the wheel (the model rolls
+    without longitudinal slip, slip ratio 0), ``|v_x|`` in the wheel frame (steered at the front),
+    which is the CG velocity plus the yaw rate times the lever arm, as in :func:`wheel_forces`.
+    A wheel that is locked, or that its brake holds (:func:`brake_holds`, the same rule the forces
+    use), does not turn: it reads zero however fast the car slides. So a car skidding on locked
+    wheels reads a speed of zero while its CG still moves, and a car in yaw reads the rolling
+    speeds of its wheels, less than its CG speed (the under-reading of Reust and Morgan,
+    *Collision* 1(1), 2006, and Bortles et al. 2016: wheel slip and sideslip).
+    """
+    angle, vx, vy, yaw_rate = (np.asarray(a, dtype=float) for a in (angle, vx, vy, yaw_rate))
+    c, s = np.cos(angle), np.sin(angle)
+    vbx, vby = c * vx + s * vy, -s * vx + c * vy
+    steer, brake_input = driver_inputs(wheels, t)
+    out = np.zeros((len(np.atleast_1d(vbx)), len(wheels.positions)))
+    for i, (px, py) in enumerate(wheels.positions):
+        d = steer if wheels.steered[i] else np.zeros_like(steer)
+        wx, wy = wheel_frame_velocity(vbx, vby, yaw_rate, px, py, np.cos(d), np.sin(d))
+        speed = np.hypot(wx, wy)
+        brake = np.maximum(wheels.brake[i], brake_input)
+        # brake_holds(brake, wx, speed), for every sample at once
+        held = wheels.locked[i] | (brake >= 1.0) | ((brake > 0.0) & (np.abs(wx) <= brake * speed))
+        out[:, i] = np.where(held | (speed <= 1e-9), 0.0, np.abs(wx))
+    return out
+
+
+def braking_in_force(wheels: WheelSet, t) -> np.ndarray:  # type: ignore[no-untyped-def]
+    """The largest braking fraction acting on any wheel at the times ``t``: 1 for a locked wheel,
+    else the larger of the wheel's own fraction and the driver's brake input (0: no brake)."""
+    _, brake_input = driver_inputs(wheels, t)
+    per_wheel = [np.ones_like(brake_input) if lk else np.maximum(b, brake_input)
+                 for lk, b in zip(wheels.locked, wheels.brake)]
+    return np.max(per_wheel, axis=0)
 
 
 def body_drag(wheels: WheelSet, velocity: tuple[float, float], mass: float, dt: float) -> tuple[float, float]:
