@@ -11,8 +11,8 @@ Figures (the scene files are this tree's, the same for both):
 * ``recon.simulate`` of ``scenes/intersection_case.toml``, warm (best of ``--repeat``);
 * its pre-impact phase alone (``plan_pre_impact``; and how far the two trees' start states lie
   apart: the same answer within 1e-9 m is the goal);
-* the incremental impact step, paper scene, dt 1 ms, through the engine
-  (``tools/bench_impact.py``'s ``EngineRun``, per step);
+* the incremental impact step, paper scene, dt 1 ms, through the engine (``World.step`` of
+  the pair without wheels, as ``tools/bench_impact.py`` measures it; per step);
 * ``recon fit scenes/fit_crossing.toml`` end to end (a fresh process, every core);
 * ``--samples`` (1000) Monte Carlo samples of intersection_case, both speeds uniform within
   +-10 %, rest evidence of both vehicles (their rest in the nominal run, 0.5 m), 2 workers;
@@ -95,15 +95,23 @@ if "pre_impact" in which:
                               repeat) * 1e3, load()]
     out["pre_impact:starts"] = {vid: list(s) for vid, s in plan.starts.items()}
 if "impact_step" in which:
-    sys.path.insert(0, "tools")
-    import bench_impact as bi
+    from dataclasses import replace
+    from recon.impact import IncrementalImpact
+    try:
+        from recon.simulation.engine.world import World
+    except ImportError:  # a base from before issue 26's layout
+        from recon.engine.world import World
     s = recon.load_scene(paper_path).with_impact(dt=1e-3)
     steps = recon.simulate(s, stop_after_impact=True).impacts[0].steps
-    run = bi.EngineRun(s, 1e-3, steps)
+    free = [replace(v, chassis=None, after_impact=None) for v in s.vehicles]  # no wheels: the pure solve's
     b = math.inf
     for _ in range(2 * repeat + 1):
-        world = run.build()
-        t0 = clock(); run(world); b = min(b, clock() - t0)
+        world = World(free, IncrementalImpact(mu=s.impact.mu, interface_points=s.impact.interface_points),
+                      s.impact.max_duration, s.road, {})
+        t0 = clock()
+        for _ in range(steps + 1):  # the impact's steps and the one that finds the separation
+            world.step(1e-3)
+        b = min(b, clock() - t0)
     out["impact_step"] = [b / steps * 1e6, load()]
 if "paper" in which:
     paper = recon.load_scene(paper_path)
