@@ -43,12 +43,14 @@ COMPILE_NOTICE = ("recon: compiling the numba kernels for this machine, once "
 
 def _entry_points() -> tuple:
     """Every kernel recon calls from Python: those of every impact step (:func:`_impact_entry_points`)
-    and those only some impacts need (an outline past its vertex bound, a rigid first contact)."""
+    and those only some impacts need (an outline past its vertex bound, a rigid first contact), and the
+    pre-impact phase's lone runs."""
     from recon.geometry import kernels as gk
     from recon.simulation.impact import crush_kernels as ck
+    from recon.simulation.vehicle import kernels as vk
 
     return _impact_entry_points() + (gk.clip_ears, ck.edge_owners, ck.sliding_velocity, ck.effective_compliance,
-                                     ck.contact_impulse, ck.friction_impulse)
+                                     ck.contact_impulse, ck.friction_impulse, vk.lone_run)
 
 
 def _impact_entry_points() -> tuple:
@@ -62,7 +64,7 @@ def _impact_entry_points() -> tuple:
     return (ok.overlap, ck.crush_step, ck.step_impulse, ck.split_ring, ck.splice, ck.simplify_kept, ck.impact_plane_angle,
             ck.impact_point, ck.boundary_chains, gk.is_clear_ring, gk.ring_signed_area, gk.rigid_transform,
             gk.clean_ring, vk.tire_phase, vk.all_finite, vk.rest_candidates, pk.near_contact, pk.pack_outline,
-            pk.outlines_apart)
+            pk.outlines_apart, pk.after_step)
 
 
 def uncached_kernels(impact_only: bool = False) -> list[str]:
@@ -154,6 +156,9 @@ def _tire_unit() -> None:
                   np.zeros((0, vk.Z_COLUMNS)), np.zeros((0, 2)), 0.8, 0.0, 0.005, np.zeros((0, 2)), np.zeros((2, 3)))
     vk.all_finite(state)
     vk.rest_candidates(state, rows, np.zeros(2, dtype=np.bool_), 0.02, 0.01, np.zeros(2, dtype=np.int64))
+    # the pre-impact phase's lone runs (recon.simulation.engine.solo.LoneVehicle)
+    vk.lone_run(np.zeros(vk.V_COLUMNS), np.zeros((4, vk.W_COLUMNS)), np.zeros((1, 3)), np.zeros((0, vk.Z_COLUMNS)),
+                np.zeros((0, 2)), 0.8, 1500.0, 2500.0, np.array([0.0, 0.005]), np.zeros((2, 6)))
 
 
 def _proximity_unit() -> None:
@@ -171,6 +176,9 @@ def _proximity_unit() -> None:
         pk.pack_outline(np.ascontiguousarray(ring), slot, hulls, hull_counts, outlines, counts)
     pk.near_contact(state, rows, np.ones(2), hulls, hull_counts, outlines, counts, np.zeros((0, 3, 2)),
                     np.zeros((0, 3)), 0.005, 0.01, np.zeros(2, dtype=np.int64), np.full(2, -1, dtype=np.int64))
+    pk.after_step(state, rows, np.zeros(2, dtype=np.bool_), 0.02, 0.01, np.zeros(2, dtype=np.int64), np.ones(2), hulls,
+                  hull_counts, outlines, counts, np.zeros((0, 3, 2)), np.zeros((0, 3)), 0.005, 0.01, True,
+                  np.zeros(2, dtype=np.int64), np.full(2, -1, dtype=np.int64))
     pk.outlines_apart(np.ascontiguousarray(a), (0.0, 0.0, 0.0), np.ascontiguousarray(b), (5.0, 0.0, 0.0), 1e-6)
 
 
