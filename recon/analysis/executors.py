@@ -29,7 +29,7 @@ from typing import Any
 from recon.errors import ReconError
 from recon.plumbing.forking import start_method
 
-__all__ = ["Failed", "WorkerPool", "run_all", "default_workers", "start_method", "pool_context"]
+__all__ = ["Failed", "run_all", "default_workers", "start_method", "pool_context", "WorkerPool"]
 
 
 @dataclass(frozen=True)
@@ -52,37 +52,36 @@ def _safe(fn: Callable, task: Any) -> Any:
 
 
 class WorkerPool:
-    """A process pool kept open across many :func:`run_all` calls (``pool=``): a posterior runs
-    thousands of small batches (one per half-step of its ensemble), and a pool started for each
-    would cost more than the runs. A worker that dies breaks the pool: the next call starts a
-    fresh one (and the lost tasks are retried once, as always)."""
+    """A process pool that several :func:`run_all` calls share (``pool=``): a fit's generations
+    run on the same workers, which keep their loaded kernels and their trials' scene parts,
+    instead of forking new ones for every generation. ``with WorkerPool(n) as pool:``; a pool
+    whose worker died is replaced on the next call."""
 
     def __init__(self, workers: int) -> None:
         self.workers = workers
-        self._pool: ProcessPoolExecutor | None = None
+        self._executor: ProcessPoolExecutor | None = None
 
-    def executor(self) -> ProcessPoolExecutor:
-        """The open pool (started on first use, or again after a worker died)."""
-        if self._pool is None:
+    def executor(self, n: int) -> ProcessPoolExecutor:
+        """The pool's executor (started on first use with ``max(n, workers)`` processes at most
+        ``workers``)."""
+        if self._executor is None:
             from recon.plumbing.terminal import installed
 
-            self._pool = ProcessPoolExecutor(max_workers=self.workers, mp_context=pool_context(),
-                                             initializer=_worker_start, initargs=(installed(),))
-        return self._pool
+            self._executor = ProcessPoolExecutor(max_workers=min(max(n, 1), self.workers), mp_context=pool_context(),
+                                                 initializer=_worker_start, initargs=(installed(),))
+        return self._executor
 
-    def broken(self) -> None:
-        """Forget a pool a worker's death broke."""
-        if self._pool is not None:
-            self._pool.shutdown(wait=False, cancel_futures=True)
-        self._pool = None
+    def discard(self) -> None:
+        """Shut a broken (or interrupted) executor down; the next call starts another."""
+        if self._executor is not None:
+            self._executor.shutdown(wait=True, cancel_futures=True)
+            self._executor = None
 
-    def __enter__(self) -> "WorkerPool":
+    def __enter__(self) -> WorkerPool:
         return self
 
     def __exit__(self, *exc: object) -> None:
-        if self._pool is not None:
-            self._pool.shutdown(wait=True, cancel_futures=True)
-            self._pool = None
+        self.discard()
 
 
 def run_all(fn: Callable[[Any], Any], tasks: Sequence[Any], *, workers: int | None = None,
@@ -92,8 +91,8 @@ def run_all(fn: Callable[[Any], Any], tasks: Sequence[Any], *, workers: int | No
 
     ``progress`` draws a bar (:func:`recon.plumbing.terminal.progress`: on a terminal only, with elapsed
     time and ETA, cleared when the job ends); ``bar`` is an open bar of the caller's to advance
-    instead, by one per finished task (the fit counts all its generations on one bar). ``pool``
-    (with the process executor) is an open :class:`WorkerPool` to run on instead of a new pool.
+    instead, by one per finished task (the fit counts all its generations on one bar); ``pool`` a
+    :class:`WorkerPool` to run the process pool's tasks on (else one is started for this call).
     """
     from recon.plumbing.terminal import progress as progress_bar
 
@@ -108,14 +107,12 @@ def run_all(fn: Callable[[Any], Any], tasks: Sequence[Any], *, workers: int | No
             _run_dask(fn, tasks, scheduler, results, bar)
         elif executor == "process":
             n = min(workers or default_workers(), max(len(tasks), 1))
-            if pool is not None and pool.workers > 1:
-                _run_pool(fn, tasks, pool.workers, results, bar, pool)
-            elif n <= 1:
+            if n <= 1:
                 for k, task in enumerate(tasks):
                     results[k] = _safe(fn, task)
                     bar.update(1)
             else:
-                _run_pool(fn, tasks, n, results, bar)
+                _run_pool(fn, tasks, n, results, bar, pool)
         else:
             raise ReconError(f"--executor: unknown executor '{executor}'; use process or dask")
     except KeyboardInterrupt:
@@ -144,7 +141,13 @@ def pool_context() -> Any:
 def _worker_start(warning_lines: bool) -> None:
     """In a worker: leave Ctrl-C to the parent, which stops the job and keeps what finished (a
     worker's own KeyboardInterrupt would only print its traceback); print warnings as the
-    parent does (one line each, when the command line asked for it)."""
+    parent does (one line each, when the command line asked for it). What the worker holds at
+    its start (modules, kernels, the parent's objects after a fork) is frozen out of the cyclic
+    garbage collector (``gc.freeze``): its full collections then walk only what the runs made,
+    not some 150 000 objects of numba, numpy and shapely (a 60-200 ms pause every few runs)."""
+    import gc
+
+    gc.freeze()
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     if warning_lines:
         from recon.plumbing.terminal import install_warning_lines
@@ -152,23 +155,18 @@ def _worker_start(warning_lines: bool) -> None:
         install_warning_lines()
 
 
-def _run_pool(fn: Callable, tasks: list, n: int, results: list, bar: Any, kept: WorkerPool | None = None) -> None:
-    import contextlib
-
+def _run_pool(fn: Callable, tasks: list, n: int, results: list, bar: Any, shared: WorkerPool | None = None) -> None:
     pending = list(range(len(tasks)))
     for attempt in range(2):
         if not pending:
             return
         lost: list[int] = []
-        from recon.plumbing.terminal import installed
-
-        if kept is not None:
-            opened: Any = contextlib.nullcontext(kept.executor())
-        else:
-            opened = ProcessPoolExecutor(max_workers=n, mp_context=pool_context(), initializer=_worker_start,
-                                         initargs=(installed(),))
-        with opened as pool:
-            futures = {pool.submit(_safe, fn, tasks[k]): k for k in pending}
+        own = shared is None
+        pool = WorkerPool(n) if own else shared
+        assert pool is not None
+        try:
+            executor = pool.executor(n)
+            futures = {executor.submit(_safe, fn, tasks[k]): k for k in pending}
             try:
                 remaining = set(futures)
                 while remaining:
@@ -183,9 +181,13 @@ def _run_pool(fn: Callable, tasks: list, n: int, results: list, bar: Any, kept: 
             except KeyboardInterrupt:
                 for f in futures:
                     f.cancel()
+                pool.discard()
                 raise
-        if lost and kept is not None:
-            kept.broken()
+            if lost:
+                pool.discard()  # a worker died: the next attempt (or call) starts a fresh pool
+        finally:
+            if own:
+                pool.discard()
         pending = sorted(lost)
     for k in pending:
         results[k] = Failed("its worker process died twice")

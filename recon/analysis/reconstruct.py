@@ -3,7 +3,9 @@
 A :class:`Problem` is a scene file with ``[[evidence]]`` and ``[unknowns]``
 (:mod:`recon.scene.evidence`). Every trial sets the unknowns by their dotted names on the parsed
 document (:func:`recon.scene.overrides.apply_overrides`), so each trial is validated exactly like
-a hand-written scene, then runs the whole scene and compares the result with the evidence.
+a hand-written scene (what the unknowns change is read and checked again, the rest of the scene
+once per process: :func:`trial_parts`), then runs the whole scene and compares the result with
+the evidence.
 
 * :func:`fit` -- a global, derivative-free search (differential evolution: rest positions are
   discontinuous in the inputs, so gradients alone fail) then a local polish (Nelder-Mead), of
@@ -24,7 +26,7 @@ from typing import Any, Sequence
 import numpy as np
 
 from recon.analysis.distributions import wrap_deg
-from recon.analysis.executors import Failed, run_all
+from recon.analysis.executors import Failed, WorkerPool, default_workers, run_all
 from recon.analysis.residuals import residuals, vehicle_impact
 from recon.errors import ReconError, SceneError
 from recon.scene.document import read_document
@@ -32,7 +34,7 @@ from recon.scene.evidence import Evidence, Unknown, read_evidence, read_unknowns
 from recon.scene.overrides import apply_overrides, parameter_unit
 
 __all__ = ["Problem", "Trial", "evaluate", "fit", "montecarlo", "diagnose", "few_consistent",
-           "few_samples_advice", "FitResult", "OUTPUTS", "CIRCULAR_OUTPUTS"]
+           "few_samples_advice", "FitResult", "OUTPUTS", "CIRCULAR_OUTPUTS", "trial_parts"]
 
 #: the per-vehicle outputs every trial reports (Monte Carlo distributions, CSV columns);
 #: besides them a trial reports ``ID.at_rest`` (whether the end state is a rest)
@@ -113,10 +115,13 @@ class Problem:
         return run
 
     def scene(self, values: dict):  # type: ignore[no-untyped-def]
-        """The validated scene for these values of the unknowns."""
+        """The validated scene for these values of the unknowns: the scene a fresh read of the
+        document with them set gives, with the same checks and messages, but only the parts
+        they change read and checked again (:func:`trial_parts`)."""
         from recon.scene.toml_loader import scene_from_dict
 
-        return scene_from_dict(self.document(values), self.path)
+        data, cache = trial_parts(self)
+        return scene_from_dict(apply_overrides(data, values, self.path, share=True), self.path, cache=cache)
 
     @property
     def impact_model_name(self) -> str:
@@ -137,6 +142,30 @@ class Problem:
         if self.impact_model is None:
             return simulate(self.scene(values))
         return simulate(self.scene(values), impact_model=self.impact_model)
+
+
+#: this process's trials: per problem (path and digest), its document and the scene cache its
+#: trials share (a worker unpickles a new Problem with every task: the cache outlives it)
+_TRIAL_PARTS: dict[tuple[str, str], tuple[dict, Any]] = {}
+#: problems whose trial parts one process keeps at most (the oldest is dropped)
+_TRIAL_PARTS_KEPT = 4
+
+
+def trial_parts(problem: Problem) -> tuple[dict, Any]:
+    """``(document, cache)`` for the trials of ``problem`` in this process: the first document
+    seen for it (equal to ``problem.data``: its parts are the objects the cache knows) and the
+    :class:`~recon.scene.toml_loader.SceneCache` of its trials. The static parts of the scene --
+    outlines, zones, obstacles, vehicle files, meshes -- are so read once per process; what an
+    unknown changes is read and checked again in every trial."""
+    from recon.scene.toml_loader import SceneCache
+
+    key = (problem.path, problem.sha256)
+    known = _TRIAL_PARTS.get(key)
+    if known is None or (known[0] is not problem.data and known[0] != problem.data):
+        if len(_TRIAL_PARTS) >= _TRIAL_PARTS_KEPT:
+            del _TRIAL_PARTS[next(iter(_TRIAL_PARTS))]
+        known = _TRIAL_PARTS[key] = (problem.data, SceneCache())
+    return known
 
 
 def _source_text(path: str | Path, sha256: str) -> str:
@@ -226,9 +255,9 @@ class _Map:
     """``map(func, iterable)`` for scipy's optimiser, through recon's executors, in order."""
 
     def __init__(self, workers: int | None, executor: str, scheduler: Any, bar: Any = None,
-                 generations: int = 0) -> None:
+                 generations: int = 0, pool: Any = None) -> None:
         self.workers, self.executor, self.scheduler = workers, executor, scheduler
-        self.bar, self.generations = bar, generations
+        self.bar, self.generations, self.pool = bar, generations, pool
 
     def __call__(self, func, iterable) -> list:  # type: ignore[no-untyped-def]
         items = list(iterable)
@@ -236,7 +265,7 @@ class _Map:
             self.bar.total = len(items) * (self.generations + 1)
             self.bar.refresh()
         results = run_all(func, items, workers=self.workers, executor=self.executor, scheduler=self.scheduler,
-                          progress=False, label="trials", bar=self.bar)
+                          progress=False, label="trials", bar=self.bar, pool=self.pool)
         if any(r is None for r in results):
             raise _Interrupted  # Ctrl-C: stop the search, keep the best found so far
         return [FAILED_OBJECTIVE if isinstance(r, Failed) else r for r in results]
@@ -288,11 +317,12 @@ def fit(problem: Problem, *, seed: int = 0, workers: int | None = None, executor
         x0 = np.array([lo for lo, _ in bounds])
     else:
         search_bar = progress_bar(None, "fit: global search", enabled=progress, unit="run")
+        pool = WorkerPool(workers or default_workers())  # every generation on the same workers
         try:
             search = differential_evolution(
                 objective, bounds=[(lo, hi) if hi > lo else (lo, lo + 1e-12) for lo, hi in bounds], seed=seed,
                 maxiter=maxiter, popsize=popsize, tol=1e-8, polish=False, init="sobol", updating="deferred",
-                workers=_Map(workers, executor, scheduler, search_bar, maxiter), callback=on_generation)
+                workers=_Map(workers, executor, scheduler, search_bar, maxiter, pool), callback=on_generation)
             x0 = search.x
         except (_Interrupted, KeyboardInterrupt):
             interrupted = True
@@ -301,6 +331,7 @@ def fit(problem: Problem, *, seed: int = 0, workers: int | None = None, executor
             best_so_far = min(history, key=lambda h: h["objective"])
             x0 = np.array([best_so_far["values"][n] for n in problem.names])
         finally:
+            pool.discard()
             search_bar.close()
     evaluations = (len(history) + 1) * popsize * len(bounds) if not fixed else 0
     if not fixed and polish_iterations > 0 and not interrupted:

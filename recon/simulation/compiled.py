@@ -3,12 +3,14 @@
 numba compiles a kernel the first time a process calls it, and keeps the machine code in its
 cache beside the sources (``__pycache__``, or ``NUMBA_CACHE_DIR``); every later process loads it
 from there in milliseconds. The kernels are those of :mod:`recon.geometry.kernels`,
-:mod:`recon.simulation.impact.crush_kernels`, :mod:`recon.simulation.vehicle.kernels` and
-:mod:`recon.simulation.engine.proximity`. Compiling them all takes about 29 s of one core's
-time, most of it in numba's own type inference and lowering, a fixed cost of a few tenths of a
-second per function; LLVM's optimisation is a small part (measured: ``NUMBA_OPT=1`` compiles about a tenth
-faster for the same run time; ``NUMBA_OPT=0`` a fifth faster, but the paper's scene then runs
-1.2-2.4 times slower and numba cannot cache the kernels at all). So the first command that needs
+:mod:`recon.simulation.impact.crush_kernels`, :mod:`recon.simulation.vehicle.kernels`,
+:mod:`recon.simulation.engine.proximity` and :mod:`recon.geometry.overlap_kernels`. Compiling
+them all takes about 45 s of one core's time (53.8 s measured at a load of 12 on 2 cores; the
+set before the compiled overlap and step of issue 25, 36 s at a load of 7), most of it in
+numba's own type inference and lowering, a fixed cost of a few tenths of a second per function;
+LLVM's optimisation is a small part (measured: ``NUMBA_OPT=1`` compiles about a tenth faster for
+the same run time; ``NUMBA_OPT=0`` a fifth faster, but the paper's scene then runs 1.2-2.4 times
+slower and numba cannot cache the kernels at all). So the first command that needs
 them compiles them all at once in parallel processes (:func:`compile_kernels`), one line on
 standard error saying so, and no later run compiles anything (``tests/test_compile_once.py``).
 Kernels compile once per specialization: a literal integer argument (``f(x, 3)``) makes one of
@@ -41,23 +43,28 @@ COMPILE_NOTICE = ("recon: compiling the numba kernels for this machine, once "
 
 def _entry_points() -> tuple:
     """Every kernel recon calls from Python: those of every impact step (:func:`_impact_entry_points`)
-    and those only some impacts need (an outline past its vertex bound, a rigid first contact)."""
+    and those only some impacts need (an outline past its vertex bound, a rigid first contact), and the
+    pre-impact phase's lone runs."""
     from recon.geometry import kernels as gk
     from recon.simulation.impact import crush_kernels as ck
+    from recon.simulation.vehicle import kernels as vk
 
-    return _impact_entry_points() + (gk.clip_ears, ck.edge_owners)
+    return _impact_entry_points() + (gk.clip_ears, ck.edge_owners, ck.sliding_velocity, ck.effective_compliance,
+                                     ck.contact_impulse, ck.friction_impulse, vk.lone_run)
 
 
 def _impact_entry_points() -> tuple:
     """The kernels every incremental impact step and every engine step call from Python."""
     from recon.geometry import kernels as gk
+    from recon.geometry import overlap_kernels as ok
     from recon.simulation.engine import proximity as pk
     from recon.simulation.impact import crush_kernels as ck
     from recon.simulation.vehicle import kernels as vk
 
-    return (ck.split_ring, ck.splice, ck.simplify_kept, ck.impact_plane_angle, ck.impact_point, ck.boundary_chains,
-            gk.is_clear_ring, gk.ring_signed_area, gk.rigid_transform, gk.clean_ring, vk.tire_phase, vk.all_finite,
-            vk.rest_candidates, pk.near_contact, pk.pack_outline, pk.outlines_apart)
+    return (ok.overlap, ck.crush_step, ck.step_impulse, ck.split_ring, ck.splice, ck.simplify_kept, ck.impact_plane_angle,
+            ck.impact_point, ck.boundary_chains, gk.is_clear_ring, gk.ring_signed_area, gk.rigid_transform,
+            gk.clean_ring, vk.tire_phase, vk.all_finite, vk.rest_candidates, pk.near_contact, pk.pack_outline,
+            pk.outlines_apart, pk.after_step)
 
 
 def uncached_kernels(impact_only: bool = False) -> list[str]:
@@ -90,9 +97,13 @@ def _square(dx: float = 0.0, dy: float = 0.0):  # type: ignore[no-untyped-def]
 
 
 def _crush_unit() -> None:
-    """The crush split of an impact step (section 2.3-2.4): chains, interface, plane, point."""
+    """The crush of an impact step (sections 2.3-2.4): chains, interface, plane, point, and the
+    crushed parts cut off the outlines, one step end to end (``crush_step``) and each part alone.
+    One unit: ``crush_step`` calls every kernel of the split and of the cut, which a worker of
+    their own would compile over again."""
     import numpy as np
 
+    from recon.geometry import kernels as gk
     from recon.simulation.impact import crush
 
     a, b = _square(), _square(1.5, 0.5)
@@ -102,18 +113,9 @@ def _crush_unit() -> None:
     crush.has_shared_edges(ring, a, b)
     crush.impact_plane_angle(split.interfaces)
     crush.impact_point(split.interfaces, split.centroid_1, split.centroid_2)
-
-
-def _outline_unit() -> None:
-    """Cutting the crushed part off an outline and keeping the outline clean."""
-    import numpy as np
-
-    from recon.geometry import kernels as gk
-    from recon.simulation.impact import crush
-
-    a = _square()
+    crush.crush_step(ring, np.array([0, 4], dtype=np.int64), a, b, a, (1.0, 0.0, -1.5, -0.5), 0.5, 16, 0.1, 1.0,
+                     True, True, 4.0, 4.0, 1e-9, 64)
     inter = np.array([[2.0, 0.5], [1.75, 1.25], [1.5, 2.0]])  # an interface, from P to Q
-    ring = np.array([[1.5, 0.5], [2.0, 0.5], [2.0, 2.0], [1.5, 2.0]])
     cut, kept = crush.splice_outline(a, inter[-1], inter[0], inter)
     crush.simplify_kept(cut, kept, 1e-3)
     gk.is_clear_ring(cut, 1e-9)
@@ -121,6 +123,25 @@ def _outline_unit() -> None:
     gk.ring_signed_area(cut)
     gk.rigid_transform(a, 1.0, 0.0, 0.0, 0.0)
     gk.clean_ring(np.concatenate((ring, ring[:1])), 1e-9)
+
+
+def _overlap_unit() -> None:
+    """The compiled overlap of two outlines (certified, or refused for shapely), and the impulse
+    at the impact point (Eqs. 2-5): a step's, and the rigid model's and the unloading's parts."""
+    import numpy as np
+
+    from recon.geometry import overlap_kernels as ok
+    from recon.simulation.impact import crush
+
+    a, b = _square(), _square(1.5 + 1e-3, 0.5 + 1e-3)
+    ok.overlap(a, b, 1e-7, 1e-9, 0.0, 0.0)
+    crush.step_impulse((1.75, 1.25), 0.1, ((0.0, 0.0), 0.0), np.zeros(2), 0.0, 1.0, 1.0, ((1.5, 0.5), 0.0),
+                       np.zeros(2), 0.0, 1.0, 1.0, 1.0, 0.5, np.array([[2.0, 0.5], [1.5, 2.0]]))
+    t, n = np.array([1.0, 0.0]), np.array([0.0, -1.0])
+    crush.sliding_velocity(np.zeros(2), 0.0, t, np.zeros(2), 0.0, n)
+    crush.effective_compliance(1.0, 1.0, t, 1.0, 1.0, n, t, n)
+    crush.contact_impulse(0.1, 1.0, 1.0, 0.0, 1.0, 1.0, 0.5)
+    crush.friction_impulse(0.1, 1.0, 0.0, 1.0, 0.5)
 
 
 def _tire_unit() -> None:
@@ -135,6 +156,9 @@ def _tire_unit() -> None:
                   np.zeros((0, vk.Z_COLUMNS)), np.zeros((0, 2)), 0.8, 0.0, 0.005, np.zeros((0, 2)), np.zeros((2, 3)))
     vk.all_finite(state)
     vk.rest_candidates(state, rows, np.zeros(2, dtype=np.bool_), 0.02, 0.01, np.zeros(2, dtype=np.int64))
+    # the pre-impact phase's lone runs (recon.simulation.engine.solo.LoneVehicle)
+    vk.lone_run(np.zeros(vk.V_COLUMNS), np.zeros((4, vk.W_COLUMNS)), np.zeros((1, 3)), np.zeros((0, vk.Z_COLUMNS)),
+                np.zeros((0, 2)), 0.8, 1500.0, 2500.0, np.array([0.0, 0.005]), np.zeros((2, 6)))
 
 
 def _proximity_unit() -> None:
@@ -152,20 +176,25 @@ def _proximity_unit() -> None:
         pk.pack_outline(np.ascontiguousarray(ring), slot, hulls, hull_counts, outlines, counts)
     pk.near_contact(state, rows, np.ones(2), hulls, hull_counts, outlines, counts, np.zeros((0, 3, 2)),
                     np.zeros((0, 3)), 0.005, 0.01, np.zeros(2, dtype=np.int64), np.full(2, -1, dtype=np.int64))
+    pk.after_step(state, rows, np.zeros(2, dtype=np.bool_), 0.02, 0.01, np.zeros(2, dtype=np.int64), np.ones(2), hulls,
+                  hull_counts, outlines, counts, np.zeros((0, 3, 2)), np.zeros((0, 3)), 0.005, 0.01, True,
+                  np.zeros(2, dtype=np.int64), np.full(2, -1, dtype=np.int64))
     pk.outlines_apart(np.ascontiguousarray(a), (0.0, 0.0, 0.0), np.ascontiguousarray(b), (5.0, 0.0, 0.0), 1e-6)
 
 
 #: the units of the compile, by name
 UNITS: dict[str, Callable[[], None]] = {
     "crush": _crush_unit,
-    "outline": _outline_unit,
+    "overlap": _overlap_unit,
     "tires": _tire_unit,
     "proximity": _proximity_unit,
 }
 
 #: [s] one core's time to compile each unit alone with a cold cache (``python tools/bench_compile.py``,
-#: its "alone" part, on a 2-core AMD EPYC machine); for the notice's estimate and the units' order
-UNIT_SECONDS: dict[str, float] = {"crush": 15.1, "outline": 7.8, "tires": 5.1, "proximity": 6.8}
+#: its "alone" part, on a 2-core AMD EPYC machine); for the notice's estimate and the units' order.
+#: crush and overlap measured at a load of 12 (31.0 and 13.6 s CPU, tires there 6.0 against 5.1
+#: quiet), scaled by that ratio
+UNIT_SECONDS: dict[str, float] = {"crush": 26.0, "overlap": 10.0, "tires": 5.1, "proximity": 6.8}
 #: [s] a worker's start: Python, numpy, numba, the kernel modules
 _WORKER_START = 1.0
 

@@ -6,7 +6,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-__all__ = ["StepRecord", "Pose"]
+__all__ = ["StepRecord", "Pose", "step_record"]
 
 Pose = tuple[float, float, float]  #: (x [m], y [m], heading [rad])
 
@@ -34,3 +34,19 @@ class StepRecord:
     #: the weld's impulse of an engaged pair ([[engaged]]): what relative motion the compression left,
     #: taken up at an instant (in the impulse, the ΔV and the pulse; not in the peak acceleration)
     weld: bool = False
+
+
+def step_record(t: float, dt: float, impulse: tuple[float, float], point: tuple[float, float] | None,
+                normal: tuple[float, float] | None, normal_work: float, crushed: tuple[float, float],
+                poses: tuple[Pose, Pose], instantaneous: bool, normal_speed_before: float | None,
+                normal_speed_after: float | None,
+                velocities: tuple[tuple[float, float, float], tuple[float, float, float]] | None = None,
+                weld: bool = False) -> StepRecord:
+    """``StepRecord(...)`` with every field given, without the frozen dataclass's
+    ``object.__setattr__`` per field (the same object; the engine makes one every impact step)."""
+    made = object.__new__(StepRecord)
+    made.__dict__.update(t=t, dt=dt, impulse=impulse, point=point, normal=normal, normal_work=normal_work,
+                         crushed=crushed, poses=poses, instantaneous=instantaneous,
+                         normal_speed_before=normal_speed_before, normal_speed_after=normal_speed_after, weld=weld,
+                         velocities=velocities)
+    return made

@@ -4,8 +4,8 @@ pymunk owns the rigid-body bookkeeping: each vehicle is a ``pymunk.Body`` with t
 mass and yaw inertia (shapes carry no mass), whose single ``Poly`` is the convex hull of the
 vehicle's original outline. The hull only serves as the broad phase: the outline shrinks as it
 is crushed, so it always lies inside the hull. A collision handler for vehicle pairs switches
-pymunk's own contact response off (``arbiter.process_collision = False``) and records the
-pair; after ``space.step`` the impact model resolves each recorded pair once, in a fixed order
+pymunk's own contact response off (``arbiter.process_collision = False``) and keeps the pairs
+whose hulls touch (its begin and separate callbacks); after ``space.step`` the impact model resolves each recorded pair once, in a fixed order
 (by vehicle id), and its impulses are applied to the bodies at the impact point.
 
 Order inside one engine step (pymunk 7): positions advance with the current velocities, the
@@ -15,6 +15,7 @@ velocities -- the symplectic Euler of the paper's Eqs. (12)-(13).
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass, field
 from typing import Any
@@ -32,7 +33,7 @@ from recon.simulation.engine import proximity as pk
 from recon.simulation.engine.hitches import Couplings
 from recon.simulation.engine.tires import Clock, TireDrive, TirePhase, compiled_tire
 from recon.simulation.engine.welds import Welds
-from recon.simulation.records import StepRecord
+from recon.simulation.records import StepRecord, step_record
 from recon.simulation.road import RoadFriction
 from recon.simulation.thinning import MAX_KEPT_FRAMES, MAX_PATH_POINTS, Thinned
 from recon.simulation.vehicle import kernels as vk
@@ -123,15 +124,59 @@ def _ccw(corners: list) -> bool:
     return (bx - ax) * (cy - ay) - (by - ay) * (cx - ax) >= 0.0
 
 
+def obstacle_triangles(outline) -> tuple:  # type: ignore[no-untyped-def]
+    """An obstacle's outline (global frame) as the counter-clockwise triangles of its constrained
+    Delaunay triangulation: the shapes of its broad phase. Computed once per outline and process
+    (a study's trials share their obstacles)."""
+    return _triangles(tuple((float(x), float(y)) for x, y in outline))
+
+
+@functools.lru_cache(maxsize=64)
+def _triangles(outline: tuple) -> tuple:
+    polygon = shapely.polygons(as_outline(outline))
+    out = []
+    for triangle in shapely.get_parts(shapely.constrained_delaunay_triangles(polygon)):
+        corners = [tuple(c) for c in np.asarray(triangle.exterior.coords)[:3]]
+        out.append(tuple(corners if _ccw(corners) else corners[::-1]))
+    return tuple(out)
+
+
 def _on_touch(arbiter: pymunk.Arbiter, space: pymunk.Space, data: dict) -> None:
-    """pymunk callback (begin and pre_solve): no pymunk response; remember the pair."""
+    """pymunk callback (begin): no pymunk response while the two shapes touch (the flag holds
+    until they separate); count the pair's touching shapes."""
     arbiter.process_collision = False
     try:
         s1, s2 = arbiter.shapes
         i, j = s1.recon_index, s2.recon_index
-        data["touching"].add((i, j) if i < j else (j, i))
+        pair = (i, j) if i < j else (j, i)
+        counts = data["touching"]
+        counts[pair] = counts.get(pair, 0) + 1
     except Exception as exc:  # pymunk swallows callback exceptions: keep it for after step()
         data["error"] = exc
+
+
+def _on_separate(arbiter: pymunk.Arbiter, space: pymunk.Space, data: dict) -> None:
+    """pymunk callback (separate, always after a begin): one shape of the pair less touching."""
+    try:
+        s1, s2 = arbiter.shapes
+        i, j = s1.recon_index, s2.recon_index
+        pair = (i, j) if i < j else (j, i)
+        counts = data["touching"]
+        left = counts[pair] - 1
+        if left > 0:
+            counts[pair] = left
+        else:
+            del counts[pair]
+    except Exception as exc:  # pymunk swallows callback exceptions: keep it for after step()
+        data["error"] = exc
+
+
+def _participant(**fields: Any) -> Participant:
+    """``Participant(**fields)`` without the frozen dataclass's ``object.__setattr__`` per field
+    (the same object: its fields set, no checks run; some 2 us of every impact step)."""
+    made = object.__new__(Participant)
+    made.__dict__.update(fields)
+    return made
 
 
 def step_normal(result: Any) -> tuple[float, float]:
@@ -217,11 +262,9 @@ class World:
             outline = as_outline(spec.outline)
             if isinstance(spec, Obstacle):
                 body = self.space.static_body
-                polygon = shapely.polygons(outline)
-                for triangle in shapely.get_parts(shapely.constrained_delaunay_triangles(polygon)):
-                    corners = [tuple(c) for c in np.asarray(triangle.exterior.coords)[:3]]
-                    triangles.append(corners if _ccw(corners) else corners[::-1])
-                    shape = pymunk.Poly(body, corners)
+                for corners in obstacle_triangles(spec.outline):
+                    triangles.append(list(corners))
+                    shape = pymunk.Poly(body, list(corners))
                     shape.collision_type = OBSTACLE
                     shape.recon_index = index
                     self.space.add(shape)
@@ -251,6 +294,9 @@ class World:
             self.drives.append(drive)
             self.radii.append(float(np.sqrt((outline ** 2).sum(axis=1)).max()))
         self.at_rest = list(self.obstacle)  # obstacles are always at rest
+        #: each body's mass and yaw inertia as pymunk keeps them (they never change)
+        self._masses = [math.inf if self.obstacle[k] else b.mass for k, b in enumerate(self.bodies)]
+        self._moments = [math.inf if self.obstacle[k] else b.moment for k, b in enumerate(self.bodies)]
         #: the couplings of the combinations: pymunk joints, their answer to impacts, their forces
         self.couplings = Couplings(self.space, self.bodies, entities)
         #: per vehicle slot, its combination's group (0: alone): near_contact skips a group's own pairs
@@ -270,9 +316,12 @@ class World:
         self.wheel_history: list[list[dict]] = [
             [self._wheel_record(k, t0, "scene", {})] if self.drives[k] is not None else []
             for k in range(len(entities))]
-        self._touch: dict = {"touching": set(), "error": None}
-        self.space.on_collision(VEHICLE, VEHICLE, begin=_on_touch, pre_solve=_on_touch, data=self._touch)
-        self.space.on_collision(VEHICLE, OBSTACLE, begin=_on_touch, pre_solve=_on_touch, data=self._touch)
+        #: {pair: shapes of the pair touching}: a pair is in it from the step its hulls begin to touch
+        #: to the step they are found apart (pymunk's begin and separate: no callback per step while
+        #: they touch, where a pre_solve callback would cost some 8 us per shape pair and step)
+        self._touch: dict = {"touching": {}, "error": None}
+        self.space.on_collision(VEHICLE, VEHICLE, begin=_on_touch, separate=_on_separate, data=self._touch)
+        self.space.on_collision(VEHICLE, OBSTACLE, begin=_on_touch, separate=_on_separate, data=self._touch)
         self.active: dict[tuple[int, int], ActiveImpact] = {}
         self.separated: dict[tuple[int, int], ActiveImpact] = {}  #: ended, within the rejoin window
         self.resting: dict[tuple[int, int], Any] = {}  #: pairs in a push or resting contact: model state
@@ -302,20 +351,16 @@ class World:
         """A pure snapshot of one vehicle or obstacle for the impact model."""
         spec = self.entities[index]
         if self.obstacle[index]:
-            return Participant(id=spec.id, mass=math.inf, yaw_inertia=math.inf, stiffness=spec.stiffness,
-                               position=np.zeros(2), angle=0.0, velocity=np.zeros(2), yaw_rate=0.0,
-                               outline=self.outlines[index])
-        body = self.bodies[index]
-        if self._fresh:  # the state read after pymunk's step, before any impulse of this step
-            angle, x, y, vx, vy, w = self._state[self._row_of_index[index]].tolist()
-            position, velocity = np.array((x, y)), np.array((vx, vy))
-        else:
-            position, velocity = np.array(tuple(body.position)), np.array(tuple(body.velocity))
-            angle, w = body.angle, body.angular_velocity
-        return Participant(
-            id=spec.id, mass=body.mass, yaw_inertia=body.moment, stiffness=spec.stiffness,
-            position=position, angle=angle, velocity=velocity, yaw_rate=w, outline=self.outlines[index],
-        )
+            return _participant(id=spec.id, mass=math.inf, yaw_inertia=math.inf, stiffness=spec.stiffness,
+                                position=np.zeros(2), angle=0.0, velocity=np.zeros(2), yaw_rate=0.0,
+                                outline=self.outlines[index])
+        if not self._fresh:  # the state read after pymunk's step, before any impulse of this step, or now
+            self._refresh()
+        row = self._state[self._row_of_index[index]]
+        angle, w = row[0].item(), row[5].item()
+        return _participant(id=spec.id, mass=self._masses[index], yaw_inertia=self._moments[index],
+                            stiffness=spec.stiffness, position=row[1:3].copy(), angle=angle, velocity=row[3:5].copy(),
+                            yaw_rate=w, outline=self.outlines[index])
 
     def state(self, index: int) -> tuple[float, float, float, float, float, float]:
         """``(x, y, heading [rad], vx, vy, yaw_rate [rad/s])`` of one vehicle."""
@@ -349,6 +394,8 @@ class World:
         self._hull_counts = np.zeros(len(self.vehicle_indices), dtype=np.int64)
         self._outlines = np.zeros((len(self.vehicle_indices), width, 2))
         self._outline_counts = np.zeros(len(self.vehicle_indices), dtype=np.int64)
+        #: whether pymunk's shape holds this hull (at first it holds pymunk's own hull of the outline)
+        self._hull_set = [False] * len(self.vehicle_indices)
         for k in self.vehicle_indices:
             self._set_hull(k, self.outlines[k], pymunk_too=False)
         self._triangles = np.array(triangles, dtype=float).reshape(-1, 3, 2)
@@ -378,13 +425,14 @@ class World:
                 wider = np.zeros((old.shape[0], len(outline), 2))
                 wider[:, :old.shape[1]] = old
                 setattr(self, name, wider)
-        n, radius = pk.pack_outline(outline, slot, self._hulls, self._hull_counts, self._outlines,
-                                    self._outline_counts)
+        n, radius, changed = pk.pack_outline(outline, slot, self._hulls, self._hull_counts, self._outlines,
+                                             self._outline_counts)
         if radius > self.radii[k]:  # thinning may move a boundary out by a fraction of a millimetre
             self.radii[k] = radius
             self._radii[slot] = radius
-        if pymunk_too and n >= 3:
+        if pymunk_too and n >= 3 and (changed or not self._hull_set[slot]):  # (the same hull again: it is there)
             self.shapes[k].unsafe_set_vertices(self._hulls[slot, :n].tolist(), _IDENTITY)
+            self._hull_set[slot] = True
 
     def _set_outline(self, k: int, outline: np.ndarray) -> None:
         """Entity ``k``'s outline is cut: keep it, and a vehicle's hull with it."""
@@ -416,8 +464,6 @@ class World:
     def step(self, dt: float) -> None:
         """Advance by ``dt`` [s]: the tire phase sets the wheel forces, pymunk moves the bodies,
         then every contact goes through the impact model."""
-        touching = self._touch["touching"]
-        touching.clear()
         self.acted.clear()
         self._step = dt
         self.clock.t = self.t
@@ -434,17 +480,19 @@ class World:
             if drive.error is not None:
                 raise SimulationError(f"tire force callback failed: {drive.error}")
         self.t += dt
+        touching = self._touch["touching"]
         if couplings:
             self.couplings.after_step(dt, self._seam_force)
         if self.welds:
             self.welds.hold(dt)  # welded pairs: their poses and common motion (the tire forces shared)
         if touching or self.active or self.resting:
             self._refresh()  # the participants' state, until an impulse changes a body
-            for pair in sorted(touching | set(self.active) | set(self.resting)):
+            for pair in sorted({*touching, *self.active, *self.resting}):
                 if not self.welds.welded(pair):
                     self._resolve(pair, dt)
             if self.welds and self.acted & self.welds.members():
                 self.welds.hold(dt, only=self.acted)  # other contacts' impulses on a welded body: shared
+                self._fresh = False
         if couplings:
             held = self.acted | self.couplings.manual()
             if held:  # the couplings answer the impacts of this step at once (and hold those out of pymunk)
@@ -509,6 +557,32 @@ class World:
         if not self._fresh:
             self._refresh()
         n = vk.rest_candidates(self._state, self._rows, self._resting, rest_speed, rest_yaw_rate, self._candidates)
+        self._latch(n)
+
+    def after_step(self, rest_speed: float, rest_yaw_rate: float, horizon: float | None = None) -> bool | None:
+        """The checks after a step, in one compiled call (:func:`recon.simulation.engine.proximity.after_step`):
+        None if a body's state is not finite (nothing else done); else the vehicles that have come
+        to rest are latched (:meth:`update_rest`) and the answer is whether a contact is near
+        within ``horizon`` [s] (:meth:`near_contact`; False without a horizon, and while an impact
+        or a resting contact goes on, when the fine step is taken anyway)."""
+        if not self._fresh:
+            self._refresh()
+        need = horizon is not None and not (self.active or self.resting)
+        finite, n, near = pk.after_step(self._state, self._rows, self._resting, rest_speed, rest_yaw_rate,
+                                        self._candidates, self._radii, self._hulls, self._hull_counts, self._outlines,
+                                        self._outline_counts, self._triangles, self._tri_circles,
+                                        horizon if need else 0.0, NEAR_MARGIN, need, self._groups,
+                                        self._partner)
+        if not finite:
+            return None
+        if n and self._latch(n) and need:
+            near = self.near_contact(horizon)  # type: ignore[arg-type]
+        return near
+
+    def _latch(self, n: int) -> bool:
+        """Put to rest those of the first ``n`` rest candidates that may be (see :meth:`update_rest`);
+        whether any was."""
+        latched = False
         candidates = {self.vehicle_indices[slot] for slot in self._candidates[:n].tolist()}
         for k in sorted(candidates):
             if self.at_rest[k]:
@@ -530,6 +604,8 @@ class World:
                 body.angular_velocity = 0.0
                 self._state[self._row_of_index[j], 3:6] = 0.0  # the state read stays the bodies' state
                 self._set_rest(j, True)
+            latched = True
+        return latched
 
     def _set_rest(self, index: int, value: bool) -> None:
         self.at_rest[index] = value
@@ -744,7 +820,6 @@ class World:
         the instant it acts (None for a step without a point): what the impact did there.
         """
         i, j = pair
-        self._fresh = False  # the bodies change from here on
         impulse = np.asarray(result.impulse, dtype=float)
         jx, jy = impulse.tolist()
         work = normal_work = 0.0
@@ -765,14 +840,17 @@ class World:
                 body = self.bodies[k]
                 body.position = body.position - body.velocity * tau
                 body.angle = body.angle - body.angular_velocity * tau
+                self._fresh = False  # (every change of a body makes the batch read stale)
             gx, gy = self._relative_velocity(pair, point)
             if not self.obstacle[j]:
                 self.bodies[j].apply_impulse_at_world_point((jx, jy), point)
             if not self.obstacle[i]:
                 self.bodies[i].apply_impulse_at_world_point((-jx, -jy), point)
+            self._fresh = False
             hx, hy = self._relative_velocity(pair, point)
             if coupled:  # an instantaneous impulse on a combination
                 self.couplings.answer_impacts(set(pair), self._step)
+                self._fresh = False
             work = 0.5 * (jx * (gx + hx) + jy * (gy + hy))
             nx, ny = step_normal(result)
             normal_work = 0.5 * (jx * nx + jy * ny) * ((gx + hx) * nx + (gy + hy) * ny)
@@ -781,6 +859,7 @@ class World:
                 body = self.bodies[k]
                 body.position = body.position + body.velocity * tau
                 body.angle = body.angle + body.angular_velocity * tau
+            self._fresh = False
         if jx * jx + jy * jy > 0.0:
             for k in pair:
                 for j in self._group_members[k] if not self.obstacle[k] else ():
@@ -791,26 +870,38 @@ class World:
     def _step_record(self, pair: tuple[int, int], result: Any, dt: float, impulse: np.ndarray,
                      normal_work: float, speeds: tuple | None = None) -> StepRecord:
         """One applied impact step for the report (recon.result.impact_report)."""
-        poses = tuple((0.0, 0.0, 0.0) if self.obstacle[k] else
-                      (self.bodies[k].position.x, self.bodies[k].position.y, self.bodies[k].angle) for k in pair)
+        poses = tuple((0.0, 0.0, 0.0) if self.obstacle[k] else self._pose(k) for k in pair)
         point = None if result.point is None else (float(result.point[0]), float(result.point[1]))
-        velocities = tuple((0.0, 0.0, 0.0) if self.obstacle[k] else
-                           (self.bodies[k].velocity.x, self.bodies[k].velocity.y, self.bodies[k].angular_velocity)
-                           for k in pair)
-        return StepRecord(t=self.t, dt=dt, impulse=(float(impulse[0]), float(impulse[1])), point=point,
-                          normal=step_normal(result), normal_work=normal_work,
-                          crushed=(float(result.crushed_area_a), float(result.crushed_area_b)),
-                          poses=poses, instantaneous=result.rewind > 0.0,  # type: ignore[arg-type]
-                          normal_speed_before=None if speeds is None else float(speeds[0]),
-                          normal_speed_after=None if speeds is None else float(speeds[1]),
-                          velocities=velocities)  # type: ignore[arg-type]
+        velocities = tuple((0.0, 0.0, 0.0) if self.obstacle[k] else self._velocity(k) for k in pair)
+        jx, jy = impulse.tolist()
+        return step_record(t=self.t, dt=dt, impulse=(jx, jy), point=point,
+                           normal=step_normal(result), normal_work=normal_work,
+                           crushed=(float(result.crushed_area_a), float(result.crushed_area_b)),
+                           poses=poses, instantaneous=result.rewind > 0.0,  # type: ignore[arg-type]
+                           normal_speed_before=None if speeds is None else float(speeds[0]),
+                           normal_speed_after=None if speeds is None else float(speeds[1]),
+                           velocities=velocities)  # type: ignore[arg-type]
 
     def _relative_velocity(self, pair: tuple[int, int], point: tuple[float, float]) -> tuple[float, float]:
-        """[m/s] velocity of ``pair``'s first body relative to its second at a global point."""
-        i, j = pair
-        vi = (0.0, 0.0) if self.obstacle[i] else tuple(self.bodies[i].velocity_at_world_point(point))
-        vj = (0.0, 0.0) if self.obstacle[j] else tuple(self.bodies[j].velocity_at_world_point(point))
-        return vi[0] - vj[0], vi[1] - vj[1]
+        """[m/s] velocity of ``pair``'s first body relative to its second at a global point.
+
+        From one batch read of the bodies: ``v + w x r`` with ``r`` from the CG to the point,
+        as pymunk's ``velocity_at_world_point`` computes it (``cpBodyGetVelocityAtWorldPoint``:
+        ``v + perp(r) w``, the same operations; tests/test_engine_glue.py checks the bits).
+        """
+        if not self._fresh:
+            self._refresh()
+        px, py = point
+        out = []
+        for k in pair:
+            if self.obstacle[k]:
+                out.append((0.0, 0.0))
+                continue
+            _, x, y, vx, vy, w = self._state[self._row_of_index[k]].tolist()
+            rx, ry = px - x, py - y
+            out.append((vx + (-ry) * w, vy + rx * w))
+        (ax, ay), (bx, by) = out
+        return ax - bx, ay - by
 
     def _apply(self, pair: tuple[int, int], result: Any) -> None:
         """A resting-contact step: its impulse on the bodies and its cut on the outlines.
@@ -837,10 +928,23 @@ class World:
             if self.obstacle[k]:
                 poses.append((self.entities[k].id, 0.0, 0.0, 0.0, self.outlines[k]))
             else:
-                b = self.bodies[k]
-                x, y = b.position
-                poses.append((self.entities[k].id, x, y, b.angle, self.outlines[k]))
+                x, y, angle = self._pose(k)
+                poses.append((self.entities[k].id, x, y, angle, self.outlines[k]))
         return self.t, result.point, result.plane_angle, result.interfaces, poses
+
+    def _velocity(self, k: int) -> tuple[float, float, float]:
+        """``(vx, vy, yaw_rate)`` of vehicle ``k`` now, from the batch read (pymunk's own doubles)."""
+        if not self._fresh:
+            self._refresh()
+        _, _, _, vx, vy, w = self._state[self._row_of_index[k]].tolist()
+        return vx, vy, w
+
+    def _pose(self, k: int) -> tuple[float, float, float]:
+        """``(x, y, angle)`` of vehicle ``k`` now (one read of every body while none changes)."""
+        if not self._fresh:
+            self._refresh()
+        angle, x, y = self._state[self._row_of_index[k], :3].tolist()
+        return x, y, angle
 
     def _end(self, pair: tuple[int, int], impact: ActiveImpact, ended_by: str, latch: bool) -> None:
         """The pair separated (or the guard fired): free the bodies, apply damage on the first end.

@@ -14,9 +14,12 @@ import numpy as np
 
 from recon.geometry.kernels import (
     chain_and_back,
+    clip_ears,
     count_true,
     douglas_peucker_keep,
     exact_sum,
+    fma,
+    is_clear_ring,
     jit,
     line_centroid,
     line_signed_area_sum,
@@ -26,6 +29,8 @@ from recon.geometry.kernels import (
     ring_signed_area,
     rows_at,
     rows_where,
+    rigid_transform,
+    rotated_to_world,
     stacked,
 )
 
@@ -613,3 +618,226 @@ def impact_point(points: np.ndarray, starts: np.ndarray, c1x: float, c1y: float,
         if dist < best:
             best_x, best_y, best = points[j, 0], points[j, 1], dist
     return best_x, best_y
+
+
+#: what :func:`crush_step` did to an outline
+CUT, REPAIR, UNCUT = 0, 1, 2
+
+
+@jit
+def crush_step(points: np.ndarray, starts: np.ndarray, outline_a: np.ndarray, b_in_a: np.ndarray,
+               outline_b: np.ndarray, c_ab: float, s_ab: float, tx_ab: float, ty_ab: float, share_1: float,
+               even: np.ndarray, relative_tolerance: float, min_tolerance: float, kept_tolerance: float,
+               min_kept_tolerance: float, cut_a: bool, cut_b: bool, area_a: float, area_b: float,
+               clearance: float, max_vertices: int):
+    """One step's crush geometry end to end, in A's body axes: ``crush.crush_step`` (which see).
+
+    The overlap rings are ``points[starts[i]:starts[i + 1]]``; ``(c_ab, s_ab, tx_ab, ty_ab)``
+    takes A's body axes to B's (``rigid_transform``). Returns ``(area, area_1, area_2, c1x, c1y,
+    c2x, c2y, interface points, interface starts, plane, point x, point y, status A, outline A,
+    area of outline A, status B, outline B, area of outline B)``, a status :data:`CUT` (the
+    outline cut, thinned and capped), :data:`REPAIR` (the splice failed its checks: the caller
+    cuts with shapely) or :data:`UNCUT` (a rigid side: its own outline back).
+    """
+    n_rings = starts.shape[0] - 1
+    n_even = even.shape[0]
+    cap = 2 * points.shape[0] + n_rings * (2 * n_even + 4)
+    inter_pts = np.empty((cap, 2))
+    inter_starts = np.zeros(n_rings + 1, dtype=np.int64)
+    a1 = a2 = 0.0
+    m1x = m1y = m2x = m2y = 0.0  # area moments of the crushed parts
+    f1x = f1y = f2x = f2y = 0.0  # sums of the per-ring centroids (a part without area)
+    thinnest = math.inf
+    n = 0
+    for q in range(n_rings):
+        ring = points[starts[q]:starts[q + 1]]
+        inter, _, _, s1, s2, c1x, c1y, c2x, c2y, thickness = split_ring(
+            ring, outline_a, b_in_a, share_1, even, relative_tolerance, min_tolerance)
+        m = inter.shape[0]
+        if n + m > cap:  # (cannot happen: an interface has at most one point per transverse line)
+            grown = np.empty((2 * (n + m), 2))
+            for r in range(n):
+                grown[r, 0], grown[r, 1] = inter_pts[r, 0], inter_pts[r, 1]
+            inter_pts = grown
+            cap = 2 * (n + m)
+        for r in range(m):
+            inter_pts[n + r, 0], inter_pts[n + r, 1] = inter[r, 0], inter[r, 1]
+        n += m
+        inter_starts[q + 1] = n
+        thinnest = min(thinnest, thickness)
+        m1x += s1 * c1x
+        m1y += s1 * c1y
+        m2x += s2 * c2x
+        m2y += s2 * c2y
+        a1 += s1
+        a2 += s2
+        f1x += c1x
+        f1y += c1y
+        f2x += c2x
+        f2y += c2y
+    # a part with no area anywhere (a rigid body's) takes the mean of its per-ring centroids
+    if a1 > 0.0:
+        c1x, c1y = m1x / a1, m1y / a1
+    else:
+        c1x, c1y = f1x / n_rings, f1y / n_rings
+    if a2 > 0.0:
+        c2x, c2y = m2x / a2, m2y / a2
+    else:
+        c2x, c2y = f2x / n_rings, f2y / n_rings
+    inter_pts = inter_pts[:n]
+    plane = impact_plane_angle(inter_pts, inter_starts)
+    px, py = impact_point(inter_pts, inter_starts, c1x, c1y, c2x, c2y)
+    # cut each vehicle's part off its outline: A keeps its boundary from Q round to P, B from P to Q
+    new_a, new_b = outline_a, outline_b
+    kept_a = kept_b = 0
+    for q in range(n_rings):
+        inter = inter_pts[inter_starts[q]:inter_starts[q + 1]]
+        m = inter.shape[0]
+        if cut_a:
+            new_a, kept_a = splice(new_a, inter[m - 1], inter[0], inter)
+        if cut_b:
+            inter_b = rigid_transform(inter, c_ab, s_ab, tx_ab, ty_ab)
+            back = np.empty((m, 2))
+            for r in range(m):
+                back[r, 0], back[r, 1] = inter_b[m - 1 - r, 0], inter_b[m - 1 - r, 1]
+            new_b, kept_b = splice(new_b, inter_b[0], inter_b[m - 1], back)
+    tol = max(kept_tolerance * thinnest, min_kept_tolerance)
+    status_a = status_b = UNCUT
+    out_a, out_b = outline_a, outline_b
+    if cut_a:
+        status_a, out_a = _checked_cut(new_a, kept_a, tol, area_a, a1, clearance, max_vertices)
+    if cut_b:
+        status_b, out_b = _checked_cut(new_b, kept_b, tol, area_b, a2, clearance, max_vertices)
+    return (a1 + a2, a1, a2, c1x, c1y, c2x, c2y, inter_pts, inter_starts, plane, px, py,
+            status_a, out_a, ring_signed_area(out_a), status_b, out_b, ring_signed_area(out_b))
+
+
+@jit
+def _checked_cut(new: np.ndarray, n_kept: int, tol: float, old_area: float, crushed: float, clearance: float,
+                 max_vertices: int) -> tuple[int, np.ndarray]:
+    """The spliced outline if it is a simple ring (by ``clearance``) that lost exactly ``crushed``
+    of ``old_area``, its kept boundary thinned (``simplify_kept`` at ``tol``) where it stays
+    simple, at most ``max_vertices`` vertices (its smallest ears clipped, where that stays
+    simple): ``(CUT, ring)``; else ``(REPAIR, new)``."""
+    expect = abs(old_area) - crushed
+    if new.shape[0] >= 3 and is_clear_ring(new, clearance) \
+            and abs(abs(ring_signed_area(new)) - expect) <= 1e-9 + 1e-6 * crushed:
+        simple = simplify_kept(new, n_kept, tol)
+        if 3 <= simple.shape[0] < new.shape[0] and is_clear_ring(simple, clearance):
+            new = simple
+        if new.shape[0] > max_vertices:
+            capped = clip_ears(new, max_vertices, clearance)
+            if is_clear_ring(capped, clearance):
+                new = capped
+        return CUT, new
+    return REPAIR, new
+
+
+# -- the impulse of a step (section 2.2, Eqs. 2-5): ``crush.sliding_velocity`` and the rest ---------
+@jit
+def sliding_velocity(u1x: float, u1y: float, w1: float, r1x: float, r1y: float,
+                     u2x: float, u2y: float, w2: float, r2x: float, r2y: float) -> tuple[float, float]:
+    """``crush.sliding_velocity``: A's velocity relative to B's at the impact point (Eq. 4)."""
+    # v_i = velocity_i + yaw_rate_i * (-r_i,y, r_i,x)
+    return ((u1x + w1 * -r1y) - (u2x + w2 * -r2y),
+            (u1y + w1 * r1x) - (u2y + w2 * r2x))
+
+
+@jit
+def _inverse(x: float) -> float:
+    return 0.0 if math.isinf(x) else 1.0 / x
+
+
+@jit
+def effective_compliance(mass_1: float, inertia_1: float, r1x: float, r1y: float, mass_2: float,
+                         inertia_2: float, r2x: float, r2y: float, tx: float, ty: float, nx: float,
+                         ny: float) -> tuple[float, float, float]:
+    """``crush.effective_compliance``: ``(w_tt, w_tn, w_nn)`` of ``dg = -W J`` (Eq. 2)."""
+    inv_m = _inverse(mass_1) + _inverse(mass_2)
+    # r_i perp = (-r_i,y, r_i,x), projected on t and n
+    p1t, p1n = -r1y * tx + r1x * ty, -r1y * nx + r1x * ny
+    p2t, p2n = -r2y * tx + r2x * ty, -r2y * nx + r2x * ny
+    i1, i2 = _inverse(inertia_1), _inverse(inertia_2)
+    w_tt = inv_m + i1 * p1t * p1t + i2 * p2t * p2t
+    w_tn = i1 * p1t * p1n + i2 * p2t * p2n
+    w_nn = inv_m + i1 * p1n * p1n + i2 * p2n * p2n
+    return w_tt, w_tn, w_nn
+
+
+@jit
+def friction_impulse(g_t: float, w_tt: float, w_tn: float, jn: float, mu: float) -> float:
+    """``crush.friction_impulse``: Coulomb's tangential impulse with a normal impulse ``jn`` (Eq. 5)."""
+    if mu <= 0.0 or w_tt <= 0.0:
+        return 0.0
+    stick = (g_t - w_tn * jn) / w_tt
+    lim = mu * jn
+    return min(max(stick, -lim), lim)
+
+
+@jit
+def contact_impulse(g_t: float, g_n: float, w_tt: float, w_tn: float, w_nn: float, jn_max: float,
+                    mu: float) -> tuple[float, float]:
+    """``crush.contact_impulse``: ``(J_t, J_n)`` of a step, Eqs. (5) and (7) without overshoot."""
+    if jn_max <= 0.0 or g_n <= 0.0:
+        return 0.0, 0.0
+    jn = jn_max
+    jt = friction_impulse(g_t, w_tt, w_tn, jn, mu)
+    if g_n - w_tn * jt - w_nn * jn >= 0.0:
+        return jt, jn
+    # The full step would overshoot: find J_n in [0, jn_max] with g_n' = 0 on a consistent branch.
+    candidates = np.empty(3)
+    n_candidates = 0
+    if w_tt > 0.0 and mu > 0.0:
+        schur = w_nn - w_tn * w_tn / w_tt
+        if schur > 0.0:
+            candidates[n_candidates] = (g_n - w_tn * g_t / w_tt) / schur
+            n_candidates += 1
+    for sigma in (1.0, -1.0):
+        den = w_nn + sigma * mu * w_tn
+        if den > 0.0:
+            candidates[n_candidates] = g_n / den
+            n_candidates += 1
+    for c in range(n_candidates):
+        jn = candidates[c]
+        if 0.0 <= jn <= jn_max:
+            jt = friction_impulse(g_t, w_tt, w_tn, jn, mu)
+            if abs(g_n - w_tn * jt - w_nn * jn) <= 1e-9 * max(abs(g_n), 1e-12):
+                return jt, jn
+    # Fallback (ill-conditioned case): bisection on the monotone part.
+    lo, hi = 0.0, jn_max
+    for _ in range(60):
+        mid = 0.5 * (lo + hi)
+        if g_n - w_tn * friction_impulse(g_t, w_tt, w_tn, mid, mu) - w_nn * mid >= 0.0:
+            lo = mid
+        else:
+            hi = mid
+    return friction_impulse(g_t, w_tt, w_tn, lo, mu), lo
+
+
+@jit
+def step_impulse(point_x: float, point_y: float, plane: float, angle_a: float, ax: float, ay: float,
+                 avx: float, avy: float, aw: float, am: float, aj: float, bx: float, by: float, bvx: float,
+                 bvy: float, bw: float, bm: float, bj: float, jn_max: float, mu: float,
+                 interfaces: np.ndarray):
+    """A step's impulse at its impact point (section 2.2): ``crush.step_impulse`` (which see).
+
+    Returns ``(point x, y, g_t, g_n, w_tt, w_tn, w_nn, J_t, J_n, impulse x, y, interfaces in the
+    global frame)``.
+    """
+    cos_a, sin_a = math.cos(angle_a), math.sin(angle_a)
+    one = np.empty((1, 2))
+    one[0, 0], one[0, 1] = point_x, point_y
+    world = rotated_to_world(one, cos_a, sin_a, ax, ay)  # A's body axes -> global
+    px, py = world[0, 0], world[0, 1]
+    cos_p, sin_p = math.cos(plane), math.sin(plane)
+    tx, ty = cos_p, sin_p
+    nx, ny = sin_p, -cos_p  # right of P -> Q: from A into B
+    r1x, r1y = px - ax, py - ay
+    r2x, r2y = px - bx, py - by
+    gx, gy = sliding_velocity(avx, avy, aw, r1x, r1y, bvx, bvy, bw, r2x, r2y)
+    w_tt, w_tn, w_nn = effective_compliance(am, aj, r1x, r1y, bm, bj, r2x, r2y, tx, ty, nx, ny)
+    g_t = gx * tx + gy * ty
+    g_n = gx * nx + gy * ny
+    j_t, j_n = contact_impulse(g_t, g_n, w_tt, w_tn, w_nn, jn_max, mu)
+    return (px, py, g_t, g_n, w_tt, w_tn, w_nn, j_t, j_n, j_t * tx + j_n * nx, j_t * ty + j_n * ny,
+            rotated_to_world(interfaces, cos_a, sin_a, ax, ay))
