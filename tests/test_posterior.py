@@ -238,3 +238,17 @@ def test_recon_fit_reports_an_uncertainty_beside_its_best_values(tmp_path, capsy
     assert "mode" in uncertainty["assumptions"]
     _, sd = _closed_form()
     assert uncertainty["sd"]["vehicles.a.speed"] == pytest.approx(sd[0], rel=0.05)
+
+
+def test_the_corner_plot_says_whether_the_chain_converged():
+    """A picture of intervals, like every printed interval, says whether they can be relied on."""
+    from recon.presentation.pictures.posterior_plot import corner_figure
+
+    rows = [{"vehicles.a.speed": 10.0 + 0.1 * k, "consistent": k % 2 == 0} for k in range(40)]
+    titles = {}
+    for converged in (True, False, None):
+        fig = corner_figure(["vehicles.a.speed"], rows, converged=converged)
+        titles[converged] = fig._suptitle.get_text()
+    assert "NOT converged" in titles[False] and "not to be relied on" in titles[False]
+    assert titles[True].endswith("converged") and "NOT" not in titles[True]
+    assert "not known" in titles[None]

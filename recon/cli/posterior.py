@@ -155,7 +155,7 @@ def run(args: argparse.Namespace) -> int:
             shown_run.save(staging)
             pictures.update({p.name: p.read_bytes() for p in Path(staging).iterdir()})
     records = summary["evidence_entries"]
-    figures = [("corner.png", corner_figure(result.names, rows, units=args.units)),
+    figures = [("corner.png", corner_figure(result.names, rows, units=args.units, converged=result.converged)),
                ("trace.png", trace_figure(result.names, result.chain, result.burn, units=args.units,
                                           converged=result.converged, reason=result.converged_reason))]
     if any(r["kind"] in PLAN_EVIDENCE for r in records):  # the cloud against evidence on the plan

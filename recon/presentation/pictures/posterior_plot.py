@@ -26,11 +26,14 @@ def _label(name: str, units: str) -> tuple[str, float]:
     return (f"{name} [{unit}]" if unit else name), per
 
 
-def corner_figure(names: list[str], rows: list[dict], *, units: str = "si", truth: dict | None = None) -> Figure:
+def corner_figure(names: list[str], rows: list[dict], *, units: str = "si", truth: dict | None = None,
+                  converged: bool | None = None) -> Figure:
     """Marginals (diagonal: histograms, the median and the 90 % credible interval dashed) and the
     pairs (below it: every kept draw a grey dot) of the unknowns; the draws that meet every piece
     of evidence (``consistent``: each residual within its tolerance or 2 std) are drawn red, the
-    evidence-consistent region, when there are some. ``truth`` marks known values (a test's)."""
+    evidence-consistent region, when there are some. ``truth`` marks known values (a test's).
+    ``converged``: whether the chain converged (the title says so, as every interval recon prints
+    does; ``None``: not known, said too)."""
     n = len(names)
     size = 2.4 * n + 1.0
     fig = Figure(figsize=(max(size, 4.5), max(size, 4.0)), dpi=110, layout="constrained")
@@ -75,8 +78,10 @@ def corner_figure(names: list[str], rows: list[dict], *, units: str = "si", trut
             ax.grid(True, lw=0.3, color="0.88")
     handles, texts = axes[n - 1, 0].get_legend_handles_labels() if n > 1 else axes[0, 0].get_legend_handles_labels()
     fig.legend(handles, texts, loc="outside lower center", ncols=2, fontsize=7.5, frameon=False)
-    fig.suptitle("posterior of the unknowns: marginals (the median, dashed\nthe 90 % credible interval) and pairs",
-                 fontsize=9)
+    verdict = {True: "converged", False: "NOT converged: the intervals are not to be relied on",
+               None: "convergence not known"}[None if converged is None else bool(converged)]
+    fig.suptitle("posterior of the unknowns: marginals (the median, dashed\nthe 90 % credible interval) and pairs\n"
+                 + verdict, fontsize=9, color="k" if converged else "#b2182b")
     return fig
 
 

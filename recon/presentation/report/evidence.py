@@ -383,7 +383,7 @@ def _posterior(folder: CaseFolder, units: Units) -> str:
     names = list(s.get("unknowns", {}))
     draws = folder.samples
     if draws and names:
-        fig = with_units(corner_figure, units.system, names, draws)
+        fig = with_units(corner_figure, units.system, names, draws, converged=bool(s.get("converged")))
         parts.append(f"<figure>{figure_svg(fig, 'corner', title='corner plot')}<figcaption>The kept draws: each "
                      "unknown's marginal (the median, dashed the 90 % credible interval) and each pair; red, the "
                      "draws meeting every piece of evidence (each residual within its tolerance or 2 std).</figcaption>"
