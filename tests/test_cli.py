@@ -115,6 +115,7 @@ def test_python_dash_m_recon(tmp_path):
     assert proc.stderr.count("\n") == 1
 
 
+@pytest.mark.slow  # whole commands in subprocesses (about 5 s of CPU)
 def test_the_command_ends_its_process_early_with_everything_written_and_its_status(tmp_path):
     """recon run ends without Python's module teardown (console_main): its files are whole,
     its printed summary complete (also into a pipe, whose buffer is flushed first), its status

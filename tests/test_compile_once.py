@@ -119,6 +119,7 @@ CALL_G = ("import sys; sys.path.insert(0, sys.argv[1]); from kmods import b; "
           "print(b.g(1.0), sum(b.g.stats.cache_hits.values()))")
 
 
+@pytest.mark.slow  # compiles kernels of a copied module with a cold cache (about 4 s of CPU)
 def test_a_cached_kernel_follows_the_kernels_it_calls_in_another_module(tmp_path):
     """numba alone would keep b.g's machine code, with a.f inside it, after a.f changed."""
     pkg = tmp_path / "kmods"
@@ -160,6 +161,7 @@ def test_a_cached_kernel_follows_the_kernels_it_calls_in_another_module(tmp_path
     assert g_of_1()[0] == 6.0  # recompiled with the new f, not the cached 4.0
 
 
+@pytest.mark.slow  # compile workers in fresh processes (about 3 s of CPU)
 def test_compile_workers_write_each_cache_entry_under_the_lock(tmp_path):
     """Two workers that compile two specializations of one kernel at once must not pair one's
     index with the other's data: a worker's write waits for the lock of its cache folder."""

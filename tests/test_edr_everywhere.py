@@ -95,6 +95,7 @@ def test_fit_and_montecarlo_score_it(tmp_path: Path) -> None:
     assert "Event data recorder: car" in (mc / "report.html").read_text()
 
 
+@pytest.mark.slow  # tools/make_edr.py through a subprocess, byte for byte (about 3 s of CPU)
 def test_the_bundled_download_is_what_make_edr_writes_of_its_truth(tmp_path: Path) -> None:
     """scenes/edr/ is a synthetic download of a documented truth: the command in truth.toml's header
     writes it again byte for byte (same scene, same seed, same numbers)."""

@@ -104,6 +104,7 @@ def _body(text: str) -> list[str]:
     return lines[lines.index("") + 1:]
 
 
+@pytest.mark.slow  # a fit through the command (the module fixture: about 4 s of CPU)
 def test_best_fit_differs_from_the_scene_only_in_the_fitted_values(case_fit):
     source = CASE.splitlines()
     body = _body(case_fit["text"])
@@ -119,6 +120,7 @@ def test_best_fit_differs_from_the_scene_only_in_the_fitted_values(case_fit):
     assert len(diff) == 4, diff
 
 
+@pytest.mark.slow  # the fit fixture's (about 4 s of CPU)
 def test_best_fit_loads_and_gives_the_fitted_values_exactly(case_fit, tmp_path):
     data = tomllib.loads(case_fit["text"])
     best = case_fit["fit"]["best"]
@@ -215,6 +217,7 @@ def test_fit_passes_the_impact_model_to_every_trial_and_records_it(tmp_path):
     assert first["objective"] == rigid != incremental
 
 
+@pytest.mark.slow  # a Monte Carlo through the command (about 3.5 s of CPU)
 def test_montecarlo_passes_the_impact_model_to_every_sample_and_records_it(tmp_path):
     out = tmp_path / "mc"
     assert main(["montecarlo", str(CROSSING), "--samples", "3", "--out", str(out), "--workers", "1", "--no-progress",
@@ -232,6 +235,7 @@ def test_montecarlo_passes_the_impact_model_to_every_sample_and_records_it(tmp_p
         assert float(row["a.delta_v"]) == rigid != incremental
 
 
+@pytest.mark.slow  # the fit fixture's (about 4 s of CPU)
 def test_without_the_flag_the_scene_model_is_recorded(case_fit):
     assert case_fit["fit"]["impact_model"] == "incremental"
     assert tomllib.loads(case_fit["text"])["impact"]["model"] == "incremental"

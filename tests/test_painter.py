@@ -39,6 +39,7 @@ def _run(out, patch: str = "") -> list:  # type: ignore[no-untyped-def]
     return json.loads(done.stdout.splitlines()[-1])
 
 
+@pytest.mark.slow  # a forked painter drawing every picture twice over (about 5 s of CPU)
 def test_the_painter_draws_the_pictures_this_process_would_draw(tmp_path):
     status, parent_drew, children_left = _run(tmp_path / "painted")
     assert status == 0 and not parent_drew and not children_left  # the child drew them, and is gone
@@ -49,6 +50,7 @@ def test_the_painter_draws_the_pictures_this_process_would_draw(tmp_path):
     assert sorted(p.name for p in (tmp_path / "painted").iterdir()) == sorted(names)  # no temporary file left
 
 
+@pytest.mark.slow  # a failing forked painter, then the pictures drawn here (about 4 s of CPU)
 def test_a_painter_that_fails_leaves_the_pictures_to_this_process(tmp_path):
     patch = ("import recon.presentation.pictures.painter as p\n"
              "def failing_child(conn):\n    conn.send(('error', 'RuntimeError: no fonts here'))\n"
@@ -87,6 +89,7 @@ print(json.dumps([ok, written, sorted(p.name for p in out.iterdir())]))
 """
 
 
+@pytest.mark.slow  # a forked painter and its helper process (about 5 s of CPU)
 def test_a_painter_whose_picture_fails_waits_for_its_helper_before_it_says_so(tmp_path):
     done = subprocess.run([sys.executable, "-c", SLOW_HELPER, str(PAPER), str(tmp_path)],
                           capture_output=True, text=True, timeout=300)

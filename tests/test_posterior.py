@@ -135,6 +135,7 @@ def _run(out: Path, *extra: str) -> int:
                  *extra])
 
 
+@pytest.mark.slow  # a posterior through the command, its files and its report page (about 4 s of CPU)
 def test_posterior_writes_the_files_and_keys_of_the_issue(tmp_path, capsys):
     out = tmp_path / "post"
     assert _run(out, "--workers", "1", "--units", "kmh") == 0
@@ -171,6 +172,7 @@ def test_posterior_writes_the_files_and_keys_of_the_issue(tmp_path, capsys):
     assert "90 % credible interval" in page and "km/h" in page and 'id="corner' in page
 
 
+@pytest.mark.slow  # three posteriors through the command, one with a worker pool (about 9 s of CPU)
 def test_posterior_is_the_same_whatever_the_workers(tmp_path):
     assert _run(tmp_path / "one", "--workers", "1", "--seed", "7") == 0
     assert _run(tmp_path / "two", "--workers", "2", "--seed", "7") == 0
