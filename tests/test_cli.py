@@ -154,3 +154,19 @@ def test_a_rerun_without_impacts_leaves_no_stale_impact_picture(tmp_path):
                       'heading_deg = 0.0\nspeed = 1.0\n')
     assert main(["run", str(lonely), "--out", str(tmp_path)]) == 0
     assert not (tmp_path / "impact.png").exists()
+
+
+@pytest.mark.parametrize("verb, study", [("fit", "a fit"), ("posterior", "a posterior")])
+def test_a_study_without_evidence_is_one_line_naming_it(verb, study, tmp_path):
+    """fit and posterior read their scene through one helper: no [[evidence]] is one line, nothing written."""
+    text = (Path(__file__).parents[1] / "scenes" / "fit_crossing.toml").read_text()
+    assert text.index("[unknowns]") < text.index("[[evidence]]")  # the evidence comes last: cut it off
+    scene = tmp_path / "no_evidence.toml"
+    scene.write_text(text.split("[[evidence]]")[0])
+    out = tmp_path / "out"
+    run = subprocess.run([sys.executable, "-m", "recon", verb, str(scene), "--out", str(out)],
+                         capture_output=True, text=True)
+    assert run.returncode == 2, run.stderr
+    assert run.stderr.strip().splitlines()[-1] == (
+        f"{scene}: evidence: {study} needs at least one [[evidence]] entry")
+    assert not out.exists()

@@ -12,9 +12,9 @@ import argparse
 from pathlib import Path
 
 from recon.cli.flags import check_executor, executor_flags
-from recon.cli.shared import csv_text, json_text, unit_of, write_all
+from recon.cli.shared import csv_text, json_text, problem_of, unit_of, write_all
 from recon.errors import ReconError
-from recon.plumbing.terminal import INTERRUPTED_STATUS, held_warnings, warning_line
+from recon.plumbing.terminal import INTERRUPTED_STATUS, warning_line
 
 __all__ = ["add_parser", "run", "best_fit_header"]
 
@@ -51,19 +51,14 @@ def best_fit_header(scene: str, seed: int, problem, best: dict, trial) -> tuple[
 
 def run(args: argparse.Namespace) -> int:
     """``recon fit``."""
-    from recon.analysis.reconstruct import Problem, fit
+    from recon.analysis.reconstruct import fit
     from recon.scene.toml_edit import with_values
 
     check_executor(args)
     for flag in ("generations", "population"):
         if getattr(args, flag) < 1:
             raise ReconError(f"--{flag}: must be >= 1, got {getattr(args, flag)}")
-    with held_warnings():  # a scene at fault is one line
-        problem = Problem.from_file(args.scene, impact_model=args.impact_model)
-    if not problem.evidence:
-        raise ReconError(f"{args.scene}: evidence: a fit needs at least one [[evidence]] entry")
-    for warning in problem.warnings:
-        warning_line(warning)
+    problem = problem_of(args, needs_evidence="a fit")
     result = fit(problem, seed=args.seed, workers=args.workers, executor=args.executor, scheduler=args.scheduler,
                  maxiter=args.generations, popsize=args.population, polish_iterations=args.polish,
                  progress=not args.no_progress)

@@ -12,9 +12,9 @@ import sys
 from pathlib import Path
 
 from recon.cli.flags import check_executor, executor_flags
-from recon.cli.shared import csv_text, json_text, unit_of, write_all
+from recon.cli.shared import csv_text, json_text, problem_of, unit_of, write_all
 from recon.errors import ReconError
-from recon.plumbing.terminal import INTERRUPTED_STATUS, held_warnings, warning_line
+from recon.plumbing.terminal import INTERRUPTED_STATUS, warning_line
 
 __all__ = ["add_parser", "run"]
 
@@ -45,16 +45,13 @@ def _shown_sample(problem, trials: list) -> tuple[int | None, dict, str]:  # typ
 def run(args: argparse.Namespace) -> int:
     """``recon montecarlo``."""
     from recon.analysis.distributions import circular_summary, linear_summary
-    from recon.analysis.reconstruct import CIRCULAR_OUTPUTS, OUTPUTS, Problem, diagnose, few_consistent, montecarlo
+    from recon.analysis.reconstruct import CIRCULAR_OUTPUTS, OUTPUTS, diagnose, few_consistent, montecarlo
     from recon.presentation.pictures.montecarlo_plot import histogram_figure, rest_scatter_figure
 
     check_executor(args)
     if args.samples < 1:
         raise ReconError(f"--samples: must be >= 1, got {args.samples}")
-    with held_warnings():  # a scene at fault is one line
-        problem = Problem.from_file(args.scene, impact_model=args.impact_model)
-    for warning in problem.warnings:
-        warning_line(warning)
+    problem = problem_of(args)
     trials = montecarlo(problem, args.samples, seed=args.seed, workers=args.workers, executor=args.executor,
                         scheduler=args.scheduler, progress=not args.no_progress)
     done = [t for t in trials if t is not None]

@@ -15,9 +15,9 @@ import sys
 from pathlib import Path
 
 from recon.cli.flags import check_executor, executor_flags
-from recon.cli.shared import csv_text, json_text, write_all
+from recon.cli.shared import csv_text, json_text, problem_of, write_all
 from recon.errors import ReconError
-from recon.plumbing.terminal import INTERRUPTED_STATUS, held_warnings, warning_line
+from recon.plumbing.terminal import INTERRUPTED_STATUS, warning_line
 from recon.units import OUTPUT_UNITS
 
 __all__ = ["add_parser", "run", "interval_lines", "posterior_rows", "POSTERIOR_COLUMNS_TAIL"]
@@ -111,7 +111,6 @@ def posterior_rows(run) -> tuple[list[str], list[dict]]:  # type: ignore[no-unty
 def run(args: argparse.Namespace) -> int:
     """``recon posterior``."""
     from recon.analysis.posterior import sample_posterior, summarize
-    from recon.analysis.reconstruct import Problem
     from recon.presentation.pictures.posterior_plot import corner_figure, rest_cloud_figure, trace_figure
     from recon.render import save_figure
 
@@ -120,12 +119,7 @@ def run(args: argparse.Namespace) -> int:
         raise ReconError(f"--steps: must be >= 1, got {args.steps}")
     if args.walkers is not None and args.walkers < 2:
         raise ReconError(f"--walkers: must be >= 2, got {args.walkers}")
-    with held_warnings():  # a scene at fault is one line
-        problem = Problem.from_file(args.scene, impact_model=args.impact_model)
-    if not problem.evidence:
-        raise ReconError(f"{args.scene}: evidence: a posterior needs at least one [[evidence]] entry")
-    for warning in problem.warnings:
-        warning_line(warning)
+    problem = problem_of(args, needs_evidence="a posterior")
     result = sample_posterior(problem, walkers=args.walkers, steps=args.steps, seed=args.seed, workers=args.workers,
                               executor=args.executor, scheduler=args.scheduler, progress=not args.no_progress,
                               moves=args.moves)

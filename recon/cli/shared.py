@@ -44,3 +44,20 @@ def json_text(data: object) -> str:
     from recon.result.record import plain_json
 
     return json.dumps(plain_json(data), indent=1, allow_nan=False)
+
+
+def problem_of(args, needs_evidence: str | None = None):  # type: ignore[no-untyped-def]
+    """The scene of ``args.scene`` read as a reconstruction problem (with ``args.impact_model``),
+    its warnings printed once, each one line; ``needs_evidence`` (the study's name, "a fit"):
+    a scene without ``[[evidence]]`` is then one line naming it."""
+    from recon.analysis.reconstruct import Problem
+    from recon.errors import ReconError
+    from recon.plumbing.terminal import held_warnings, warning_line
+
+    with held_warnings():  # a scene at fault is one line
+        problem = Problem.from_file(args.scene, impact_model=args.impact_model)
+    if needs_evidence and not problem.evidence:
+        raise ReconError(f"{args.scene}: evidence: {needs_evidence} needs at least one [[evidence]] entry")
+    for warning in problem.warnings:
+        warning_line(warning)
+    return problem
